@@ -1,0 +1,1 @@
+//! The planar free-floating space manipulator model.

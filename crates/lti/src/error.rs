@@ -1,0 +1,56 @@
+use thiserror::Error;
+
+/// Errors of LTI operations.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum LtiError {
+    /// A matrix has the wrong shape for its role in a realization or interconnection.
+    #[error("matrix {matrix} has shape {found_rows}×{found_cols}, expected {expected_rows}×{expected_cols}")]
+    Shape {
+        /// Which matrix (e.g. `"B"`, `"D22"`).
+        matrix: String,
+        /// Expected number of rows.
+        expected_rows: usize,
+        /// Expected number of columns.
+        expected_cols: usize,
+        /// Found number of rows.
+        found_rows: usize,
+        /// Found number of columns.
+        found_cols: usize,
+    },
+    /// A matrix entry is NaN or infinite.
+    #[error("matrix {matrix} has a non-finite entry {value} at row {row}, column {col}")]
+    NonFinite {
+        /// Which matrix.
+        matrix: String,
+        /// Row (0-based).
+        row: usize,
+        /// Column (0-based).
+        col: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// Two systems cannot be connected because their signal sizes differ.
+    #[error("cannot connect: {what}")]
+    Incompatible {
+        /// What does not fit.
+        what: String,
+    },
+    /// An algebraic loop `I − D₁ D₂` is singular: the interconnection is not well posed.
+    #[error("interconnection is not well posed: I − {what} is singular")]
+    IllPosed {
+        /// Which product.
+        what: String,
+    },
+    /// The system is not stable, so its H∞ norm is infinite.
+    #[error("system is not stable (spectral abscissa {abscissa:.6e}); its H∞ norm is infinite")]
+    Unstable {
+        /// Largest real part of the poles.
+        abscissa: f64,
+    },
+    /// A dense linear algebra routine failed to converge.
+    #[error("{routine} did not converge")]
+    NoConvergence {
+        /// Which routine.
+        routine: &'static str,
+    },
+}

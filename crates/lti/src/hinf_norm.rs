@@ -1,0 +1,177 @@
+//! H∞ norm of a stable system by the level-set method of Bruinsma and Steinbuch (1990).
+//!
+//! For a level γ above `σ̄(D)` the Hamiltonian
+//!
+//! ```text
+//! M(γ) = [ A − B R⁻¹ Dᵀ C        −γ B R⁻¹ Bᵀ        ]     R = DᵀD − γ²I
+//!        [ γ Cᵀ S⁻¹ C            −Aᵀ + Cᵀ D R⁻¹ Bᵀ  ]     S = DDᵀ − γ²I
+//! ```
+//!
+//! has an eigenvalue `jω` exactly when γ is a singular value of `G(jω)`. Starting from a
+//! lower bound, each step raises the level to `(1 + 2 tol) γ_lb`, finds the frequencies where
+//! the singular values cross it, and evaluates `σ̄(G)` at the midpoints of the intervals
+//! between them. When `M` has no imaginary eigenvalue, `γ_lb ≤ ‖G‖∞ ≤ (1 + 2 tol) γ_lb`.
+//!
+//! Candidate imaginary eigenvalues are taken with a loose threshold on their real part and
+//! then confirmed by evaluating the singular values of `G(jω)`, so rounding in the
+//! eigenvalues neither hides a crossing nor invents one.
+
+use faer::Mat;
+
+use crate::linalg::{eigenvalues, eye, hcat, sigma_max_complex, solve, vcat};
+use crate::{LtiError, Matrix, StateSpace};
+
+/// Settings of the level-set iteration.
+#[derive(Debug, Clone, Copy)]
+pub struct HinfNormOptions {
+    /// Relative tolerance: the true norm lies in `[value, value (1 + 2 rel_tol)]`.
+    pub rel_tol: f64,
+    /// Maximum number of level-set steps.
+    pub max_iterations: usize,
+}
+
+impl Default for HinfNormOptions {
+    fn default() -> Self {
+        Self { rel_tol: 1e-9, max_iterations: 60 }
+    }
+}
+
+/// Result of [`hinf_norm`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HinfNorm {
+    /// A value of `σ̄(G(jω))` actually attained (a lower bound of the norm).
+    pub value: f64,
+    /// An upper bound: the last level at which `M(γ)` had no imaginary eigenvalue.
+    pub upper: f64,
+    /// The frequency (rad/s) at which `value` is attained (`f64::INFINITY` for `σ̄(D)`).
+    pub peak_frequency: f64,
+    /// Level-set steps taken.
+    pub iterations: usize,
+}
+
+/// H∞ norm of a stable system; an unstable system is an error ([`LtiError::Unstable`]).
+pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, LtiError> {
+    let poles = g.poles()?;
+    let abscissa = poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
+    if abscissa >= 0.0 {
+        return Err(LtiError::Unstable { abscissa });
+    }
+    let sigma_d = crate::linalg::sigma_max(g.d().as_ref())?;
+    let mut best = HinfNorm { value: sigma_d, upper: f64::INFINITY, peak_frequency: f64::INFINITY, iterations: 0 };
+    if g.nstates() == 0 || g.ninputs() == 0 || g.noutputs() == 0 {
+        best.upper = sigma_d;
+        return Ok(best);
+    }
+    let mut consider = |omega: f64, best: &mut HinfNorm| -> Result<(), LtiError> {
+        let s = g.sigma_max(omega)?;
+        if s > best.value {
+            best.value = s;
+            best.peak_frequency = omega;
+        }
+        Ok(())
+    };
+    consider(0.0, &mut best)?;
+    // Frequency of the pole that is most lightly damped (or the smallest real pole).
+    let omega_p = poles
+        .iter()
+        .filter(|l| l.im.abs() > 0.0)
+        .max_by(|x, y| {
+            let rx = (x.im / x.re).abs() / x.norm();
+            let ry = (y.im / y.re).abs() / y.norm();
+            rx.total_cmp(&ry)
+        })
+        .map(|l| l.norm())
+        .unwrap_or_else(|| poles.iter().map(|l| l.norm()).fold(f64::INFINITY, f64::min));
+    if omega_p.is_finite() {
+        consider(omega_p, &mut best)?;
+    }
+    if best.value == 0.0 {
+        // G(0) = G(jω_p) = D = 0: take any positive level to start from.
+        best.value = f64::MIN_POSITIVE.sqrt();
+    }
+    for it in 1..=options.max_iterations {
+        best.iterations = it;
+        let level = (1.0 + 2.0 * options.rel_tol) * best.value;
+        let crossings = crossing_frequencies(g, level)?;
+        if crossings.is_empty() {
+            best.upper = level;
+            return Ok(best);
+        }
+        let before = best.value;
+        consider(0.5 * crossings[0], &mut best)?;
+        for w in crossings.windows(2) {
+            consider(0.5 * (w[0] + w[1]), &mut best)?;
+        }
+        if best.value <= before {
+            // The crossings did not lead higher: the level is within rounding of the peak.
+            best.upper = level;
+            return Ok(best);
+        }
+    }
+    Err(LtiError::NoConvergence { routine: "H∞ norm level-set iteration" })
+}
+
+/// The frequencies `ω ≥ 0` (sorted) at which some singular value of `G(jω)` equals `level`.
+pub fn crossing_frequencies(g: &StateSpace, level: f64) -> Result<Vec<f64>, LtiError> {
+    let m = level_set_hamiltonian(g, level)?;
+    let scale = crate::linalg::norm_fro(m.as_ref());
+    let mut found: Vec<f64> = Vec::new();
+    for l in eigenvalues(m.as_ref())? {
+        if l.im < 0.0 {
+            continue;
+        }
+        if l.re.abs() > 1e-5 * l.norm() + 1e-12 * scale {
+            continue;
+        }
+        if confirms_crossing(g, l.im, level)? {
+            found.push(l.im);
+        }
+    }
+    found.sort_by(f64::total_cmp);
+    found.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs().max(1e-300));
+    Ok(found)
+}
+
+/// `M(γ)` of the module documentation.
+fn level_set_hamiltonian(g: &StateSpace, gamma: f64) -> Result<Matrix, LtiError> {
+    let (a, b, c, d) = (g.a(), g.b(), g.c(), g.d());
+    let (p, m) = (g.noutputs(), g.ninputs());
+    let g2 = gamma * gamma;
+    let r = d.transpose() * d - eye(m) * g2;
+    let s = d * d.transpose() - eye(p) * g2;
+    let r_inv = solve("DᵀD − γ²I", r.as_ref(), eye(m).as_ref())?;
+    let s_inv = solve("DDᵀ − γ²I", s.as_ref(), eye(p).as_ref())?;
+    let m11 = a - b * &r_inv * d.transpose() * c;
+    let m12 = -(b * &r_inv * b.transpose()) * gamma;
+    let m21 = c.transpose() * &s_inv * c * gamma;
+    let m22 = -a.transpose() + c.transpose() * d * &r_inv * b.transpose();
+    Ok(vcat(&[hcat(&[m11.as_ref(), m12.as_ref()]).as_ref(), hcat(&[m21.as_ref(), m22.as_ref()]).as_ref()]))
+}
+
+/// Whether some singular value of `G(jω)` is within a small relative distance of `level`.
+fn confirms_crossing(g: &StateSpace, omega: f64, level: f64) -> Result<bool, LtiError> {
+    let h: Mat<faer::c64> = g.freq_response(omega)?;
+    let sv = h.singular_values().map_err(|_| LtiError::NoConvergence { routine: "complex singular values" })?;
+    Ok(sv.iter().any(|s| ((s - level) / level).abs() < 1e-4))
+}
+
+/// Largest `σ̄(G(jω))` over a logarithmic grid of `points` frequencies in
+/// `[omega_min, omega_max]`, plus `ω = 0`: a lower bound of the H∞ norm by a route independent
+/// of the level-set iteration. Returns `(value, frequency)`.
+pub fn grid_lower_bound(
+    g: &StateSpace,
+    omega_min: f64,
+    omega_max: f64,
+    points: usize,
+) -> Result<(f64, f64), LtiError> {
+    let mut best = (sigma_max_complex(g.freq_response(0.0)?.as_ref())?, 0.0);
+    let (l0, l1) = (omega_min.ln(), omega_max.ln());
+    for k in 0..points {
+        let w = (l0 + (l1 - l0) * k as f64 / (points.max(2) - 1) as f64).exp();
+        let s = g.sigma_max(w)?;
+        if s > best.0 {
+            best = (s, w);
+        }
+    }
+    Ok(best)
+}

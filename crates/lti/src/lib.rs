@@ -1,0 +1,19 @@
+//! Continuous-time linear time-invariant systems.
+//!
+//! [`StateSpace`] holds a realization `ẋ = A x + B u`, `y = C x + D u` with checked
+//! dimensions. The crate provides the interconnections used to build generalized plants and
+//! closed loops (series, parallel, feedback, lower LFT `P ⋆ K`), frequency responses, the
+//! spectral abscissa and the H∞ norm by the level-set (Bruinsma–Steinbuch) method.
+
+mod error;
+pub mod hinf_norm;
+pub mod interconnect;
+pub mod linalg;
+mod state_space;
+
+pub use error::LtiError;
+pub use hinf_norm::{HinfNorm, HinfNormOptions, hinf_norm};
+pub use state_space::StateSpace;
+
+/// Dense real matrix used throughout the crate.
+pub type Matrix = faer::Mat<f64>;
