@@ -1,6 +1,11 @@
 //! `cargo xtask …`: the command line of the toolchain. Thin: parses, calls the crates, prints.
 
+use std::process::ExitCode;
+
 use clap::{Parser, Subcommand};
+
+mod inspect;
+mod synth_cmd;
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "Robust control of free-floating space manipulators")]
@@ -10,10 +15,25 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// Synthesise a design file into a certified controller file.
+    Synth(synth_cmd::Args),
+    /// Show a controller file, print it as JSON, or export its realization.
+    Inspect(inspect::Args),
+}
 
-fn main() -> anyhow::Result<()> {
+fn main() -> ExitCode {
     faer::set_global_parallelism(faer::Par::Seq);
     let cli = Cli::parse();
-    match cli.command {}
+    let result = match &cli.command {
+        Command::Synth(args) => synth_cmd::run(args),
+        Command::Inspect(args) => inspect::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
 }

@@ -62,7 +62,7 @@ pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, L
         best.upper = sigma_d;
         return Ok(best);
     }
-    let mut consider = |omega: f64, best: &mut HinfNorm| -> Result<(), LtiError> {
+    let consider = |omega: f64, best: &mut HinfNorm| -> Result<(), LtiError> {
         let s = g.sigma_max(omega)?;
         if s > best.value {
             best.value = s;

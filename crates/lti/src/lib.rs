@@ -9,10 +9,12 @@ mod error;
 pub mod hinf_norm;
 pub mod interconnect;
 pub mod linalg;
+pub mod rational;
 mod state_space;
 
 pub use error::LtiError;
 pub use hinf_norm::{HinfNorm, HinfNormOptions, hinf_norm};
+pub use rational::{Rational, RationalError};
 pub use state_space::StateSpace;
 
 /// Dense real matrix used throughout the crate.

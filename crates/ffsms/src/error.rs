@@ -1,0 +1,42 @@
+use thiserror::Error;
+
+/// Errors of the model crate.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ModelError {
+    /// A parameter is out of its physical range (non-finite, negative, or zero where a
+    /// positive value is needed).
+    #[error("parameter {name} = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Which parameter, e.g. `"links[1].mass"`.
+        name: String,
+        /// The offending value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// With [`MassAccounting::IncludedInBase`](crate::MassAccounting::IncludedInBase) the
+    /// appendages weigh more, or are more inertial about the base centre of mass, than body 0
+    /// itself, so no base structure is left.
+    #[error(
+        "body 0 cannot contain the enabled appendages: the base structure would have {quantity} = {value}"
+    )]
+    InfeasibleMassAccounting {
+        /// `"mass"` (kg) or `"inertia"` (kg m²) of the remaining base structure.
+        quantity: &'static str,
+        /// The non-positive value it would have.
+        value: f64,
+    },
+    /// A state or input holds NaN or an infinite value.
+    #[error("{what} is not finite")]
+    NonFinite {
+        /// Which quantity.
+        what: &'static str,
+    },
+    /// A mass matrix is not positive definite at the given state (only possible for
+    /// non-finite or absurd inputs).
+    #[error("the {which} mass matrix is not positive definite at this state")]
+    NotPositiveDefinite {
+        /// `"reduced"` (H) or `"full"` (M).
+        which: &'static str,
+    },
+}

@@ -1,0 +1,159 @@
+//! Controller files (`controllers/<name>.controller.ron`): the realization(s), the plant they
+//! were designed for and the certificate, written atomically and only once certified.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::design::parse_ron;
+use crate::error::SynthError;
+use crate::hinf::Certificate;
+use crate::matrix_rows::MatrixRows;
+
+/// Format tag of controller files.
+pub const FORMAT: &str = "ffsms-controller/1";
+
+/// A controller file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// The design's name.
+    pub name: String,
+    /// SHA-256 of the design file (and the files it refers to).
+    pub design_hash: String,
+    /// Version of the toolchain that wrote it.
+    pub toolchain_version: String,
+    /// How long the synthesis took, in seconds.
+    pub synthesis_time_s: f64,
+    /// The controller.
+    pub controller: ControllerKind,
+}
+
+/// What kind of controller the file holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum ControllerKind {
+    /// An H∞ controller `u = K y` for a generalized plant.
+    Hinf(HinfController),
+}
+
+impl ControllerKind {
+    /// The kind's name in `inspect --json` (`"hinf"`).
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::Hinf(_) => "hinf",
+        }
+    }
+}
+
+/// A state-space realization in a file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Realization {
+    /// `A`.
+    pub a: MatrixRows,
+    /// `B`.
+    pub b: MatrixRows,
+    /// `C`.
+    pub c: MatrixRows,
+    /// `D`.
+    pub d: MatrixRows,
+}
+
+impl Realization {
+    /// Copy of a state-space system.
+    pub fn of(s: &lti::StateSpace) -> Self {
+        Self {
+            a: MatrixRows::from_matrix(s.a()),
+            b: MatrixRows::from_matrix(s.b()),
+            c: MatrixRows::from_matrix(s.c()),
+            d: MatrixRows::from_matrix(s.d()),
+        }
+    }
+
+    /// The system, with dimensions checked.
+    pub fn to_state_space(&self) -> Result<lti::StateSpace, lti::LtiError> {
+        lti::StateSpace::from_rows(self.a.rows(), self.b.rows(), self.c.rows(), self.d.rows())
+    }
+}
+
+/// A generalized plant with its partition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PartitionedPlant {
+    /// `A`.
+    pub a: MatrixRows,
+    /// `B = [B1 B2]`.
+    pub b: MatrixRows,
+    /// `C = [C1; C2]`.
+    pub c: MatrixRows,
+    /// `D`.
+    pub d: MatrixRows,
+    /// Number of measurements.
+    pub nmeas: usize,
+    /// Number of controls.
+    pub ncon: usize,
+}
+
+impl PartitionedPlant {
+    /// Copy of a plant.
+    pub fn of(p: &lti::StateSpace, nmeas: usize, ncon: usize) -> Self {
+        let r = Realization::of(p);
+        Self { a: r.a, b: r.b, c: r.c, d: r.d, nmeas, ncon }
+    }
+}
+
+/// An H∞ controller with what it was designed for and its certificate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HinfController {
+    /// The delivered γ.
+    pub gamma: f64,
+    /// γ_opt.
+    pub gamma_opt: f64,
+    /// Number of γ levels tested.
+    pub iterations: usize,
+    /// The controller `u = K y`.
+    pub controller: Realization,
+    /// The generalized plant.
+    pub plant: PartitionedPlant,
+    /// What was verified.
+    pub certificate: Certificate,
+}
+
+impl ControllerFile {
+    /// Reads a controller file, checking its format tag.
+    pub fn load(path: &Path) -> Result<Self, SynthError> {
+        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io { path: path.to_path_buf(), source })?;
+        let file: Self = parse_ron(path, &source)?;
+        if file.format != FORMAT {
+            return Err(SynthError::Invalid {
+                path: path.to_path_buf(),
+                position: crate::design::locate_field(&source, "format"),
+                field: "format".into(),
+                message: format!("format {:?} is not {FORMAT:?}: re-synthesise the controller with this toolchain", file.format),
+            });
+        }
+        Ok(file)
+    }
+
+    /// Writes `dir/<name>.controller.ron` atomically (temporary file, then rename).
+    pub fn write(&self, dir: &Path) -> Result<PathBuf, SynthError> {
+        let io = |path: &Path| {
+            let path = path.to_path_buf();
+            move |source| SynthError::Io { path, source }
+        };
+        std::fs::create_dir_all(dir).map_err(io(dir))?;
+        let path = dir.join(format!("{}.controller.ron", self.name));
+        let text = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default().struct_names(false).compact_arrays(true).extensions(crate::design::ron_extensions()))
+            .map_err(|e| SynthError::Io { path: path.clone(), source: std::io::Error::other(e.to_string()) })?;
+        let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io(dir))?;
+        tmp.write_all(text.as_bytes()).map_err(io(&path))?;
+        tmp.write_all(b"\n").map_err(io(&path))?;
+        tmp.as_file().sync_all().map_err(io(&path))?;
+        tmp.persist(&path).map_err(|e| SynthError::Io { path: path.clone(), source: e.error })?;
+        Ok(path)
+    }
+}

@@ -1,0 +1,201 @@
+//! Design files (`designs/*.ron`): what to synthesise.
+//!
+//! ```ron
+//! (
+//!     name: "example",
+//!     plant: StateSpace(
+//!         a: [[-1.0, 2.0], [0.0, -3.0]],
+//!         b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]],
+//!         c: [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]],
+//!         d: [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+//!         nmeas: 1,
+//!         ncon: 1,
+//!     ),
+//!     hinf: (gamma_rel_tol: 1e-6),
+//! )
+//! ```
+//!
+//! `StateSpace` gives the generalized plant directly, in the `hinfsyn(P, nmeas, ncon)`
+//! partition: the last `ncon` inputs are controls, the last `nmeas` outputs measurements.
+
+use std::path::{Path, PathBuf};
+
+use lti::StateSpace;
+use serde::Deserialize;
+
+use crate::error::{Position, SynthError};
+use crate::hinf::HinfOptions;
+use crate::matrix_rows::MatrixRows;
+
+/// A design file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    /// Name of the design; the controller is written to `<name>.controller.ron`.
+    pub name: String,
+    /// What to design for.
+    pub plant: PlantSpec,
+    /// γ-iteration settings.
+    #[serde(default)]
+    pub hinf: HinfOptions,
+}
+
+/// The kinds of design.
+#[derive(Debug, Clone, Deserialize)]
+pub enum PlantSpec {
+    /// A generalized plant given directly (like `hinfsyn(P, nmeas, ncon)`).
+    StateSpace(GeneralizedPlant),
+}
+
+/// A generalized plant `P = (A, B, C, D)` with its partition.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeneralizedPlant {
+    /// `A` (n×n).
+    pub a: MatrixRows,
+    /// `B = [B1 B2]` (n×(nw + ncon)).
+    pub b: MatrixRows,
+    /// `C = [C1; C2]` ((nz + nmeas)×n).
+    pub c: MatrixRows,
+    /// `D = [D11 D12; D21 D22]`.
+    pub d: MatrixRows,
+    /// Number of measurements (the last outputs).
+    pub nmeas: usize,
+    /// Number of controls (the last inputs).
+    pub ncon: usize,
+}
+
+/// A parsed design with its source, for error positions and the design hash.
+#[derive(Debug, Clone)]
+pub struct Design {
+    /// Where it was read from.
+    pub path: PathBuf,
+    /// The file's text.
+    pub source: String,
+    /// The parsed content.
+    pub file: DesignFile,
+}
+
+impl Design {
+    /// Reads and parses a design file.
+    pub fn load(path: &Path) -> Result<Self, SynthError> {
+        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io { path: path.to_path_buf(), source })?;
+        let file = parse_ron(path, &source)?;
+        let design = Self { path: path.to_path_buf(), source, file };
+        design.validate_name()?;
+        Ok(design)
+    }
+
+    fn validate_name(&self) -> Result<(), SynthError> {
+        let name = &self.file.name;
+        let ok = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        if ok {
+            Ok(())
+        } else {
+            Err(SynthError::Invalid {
+                path: self.path.clone(),
+                position: locate_field(&self.source, "name"),
+                field: "name".into(),
+                message: format!("{name:?} is not a valid name: use letters, digits, '_' and '-' (it becomes a file name)"),
+            })
+        }
+    }
+
+    /// The generalized plant of a `StateSpace` design, with shapes checked against each other.
+    pub fn generalized_plant(&self, g: &GeneralizedPlant) -> Result<(StateSpace, usize, usize), SynthError> {
+        let n = g.a.nrows();
+        let m = g.b.ncols();
+        let p = g.c.nrows();
+        let check = |field: &str, mat: &MatrixRows, rows: usize, cols: usize, hint: &str| -> Result<(), SynthError> {
+            let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
+            if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
+                return Err(SynthError::Shape {
+                    path: self.path.clone(),
+                    position: locate_field(&self.source, field),
+                    field: format!("plant.{field}"),
+                    matrix: field.to_uppercase(),
+                    expected_rows: rows,
+                    expected_cols: cols,
+                    found_rows: mat.nrows(),
+                    found_cols: mat.ncols(),
+                    hint: hint.into(),
+                });
+            }
+            Ok(())
+        };
+        check("a", &g.a, n, n, "A must be square")?;
+        check("b", &g.b, n, m, "B has one row per state, as many as A")?;
+        check("c", &g.c, p, n, "C has one column per state, as many as A")?;
+        check("d", &g.d, p, m, "D has as many rows as C and as many columns as B")?;
+        let invalid = |field: &str, message: String| SynthError::Invalid {
+            path: self.path.clone(),
+            position: locate_field(&self.source, field),
+            field: format!("plant.{field}"),
+            message,
+        };
+        if g.ncon == 0 || g.ncon >= m {
+            return Err(invalid(
+                "ncon",
+                format!("ncon = {} but the plant has {m} inputs: ncon must be at least 1 and leave at least one exogenous input", g.ncon),
+            ));
+        }
+        if g.nmeas == 0 || g.nmeas >= p {
+            return Err(invalid(
+                "nmeas",
+                format!("nmeas = {} but the plant has {p} outputs: nmeas must be at least 1 and leave at least one performance output", g.nmeas),
+            ));
+        }
+        let ss = StateSpace::from_rows(g.a.rows(), g.b.rows(), g.c.rows(), g.d.rows()).map_err(|e| invalid("a", e.to_string()))?;
+        Ok((ss, g.nmeas, g.ncon))
+    }
+
+    /// SHA-256 of the design file's text, as `sha256:<hex>`.
+    pub fn hash(&self) -> String {
+        use sha2::{Digest, Sha256};
+        let digest = Sha256::digest(self.source.as_bytes());
+        format!("sha256:{}", digest.iter().map(|b| format!("{b:02x}")).collect::<String>())
+    }
+}
+
+/// Parses RON text into `T`, turning errors into [`SynthError::Parse`] with line and column.
+pub fn parse_ron<T: serde::de::DeserializeOwned>(path: &Path, source: &str) -> Result<T, SynthError> {
+    ron::Options::default().with_default_extension(ron_extensions()).from_str(source).map_err(|e: ron::error::SpannedError| SynthError::Parse {
+        path: path.to_path_buf(),
+        position: Position { line: e.span.start.line, col: e.span.start.col },
+        message: format!("{}{}", e.code, hint_for(&e.code)),
+    })
+}
+
+/// The RON extensions our files use: `Kind(field: …)` for enum variants that hold a struct
+/// (instead of `Kind((field: …))`), and `field: value` for optional fields (instead of
+/// `field: Some(value)`).
+pub fn ron_extensions() -> ron::extensions::Extensions {
+    ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES | ron::extensions::Extensions::IMPLICIT_SOME
+}
+
+fn hint_for(code: &ron::Error) -> &'static str {
+    match code {
+        ron::Error::NoSuchStructField { .. } => " (check the spelling; the design file format is in crates/synth/src/design.rs)",
+        ron::Error::MissingStructField { .. } => " (add the field)",
+        _ => "",
+    }
+}
+
+/// Line and column of the first `field:` in the text (outside comments), for error messages
+/// about values that parsed but do not fit together.
+pub fn locate_field(source: &str, field: &str) -> Option<Position> {
+    for (i, line) in source.lines().enumerate() {
+        let code = line.split("//").next().unwrap_or("");
+        let mut start = 0;
+        while let Some(off) = code[start..].find(field) {
+            let at = start + off;
+            let before_ok = at == 0 || !code[..at].chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_');
+            let rest = code[at + field.len()..].trim_start();
+            if before_ok && rest.starts_with(':') {
+                return Some(Position { line: i + 1, col: code[..at].chars().count() + 1 });
+            }
+            start = at + field.len();
+        }
+    }
+    None
+}

@@ -1,0 +1,87 @@
+//! Errors of reading designs, synthesising and writing controller files.
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+use crate::hinf::HinfError;
+
+/// A place in a file (1-based line and column).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Position {
+    /// Line, from 1.
+    pub line: usize,
+    /// Column, from 1.
+    pub col: usize,
+}
+
+impl std::fmt::Display for Position {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}", self.line, self.col)
+    }
+}
+
+/// Errors of the synthesis crate.
+#[derive(Debug, Error)]
+pub enum SynthError {
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The file is not valid RON for its format, or a field is unknown, missing or mistyped.
+    #[error("{}:{position}: {message}", path.display())]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// Where.
+        position: Position,
+        /// What is wrong.
+        message: String,
+    },
+    /// A matrix does not have the shape its role requires.
+    #[error("{}{}: field `{field}`: matrix {matrix} is {found_rows}×{found_cols}, expected {expected_rows}×{expected_cols} ({hint})", path.display(), position.map(|p| format!(":{p}")).unwrap_or_default())]
+    Shape {
+        /// The file.
+        path: PathBuf,
+        /// Where the field starts, when it can be found.
+        position: Option<Position>,
+        /// The field (e.g. `plant.b`).
+        field: String,
+        /// The matrix name (e.g. `B`).
+        matrix: String,
+        /// Expected rows.
+        expected_rows: usize,
+        /// Expected columns.
+        expected_cols: usize,
+        /// Found rows.
+        found_rows: usize,
+        /// Found columns.
+        found_cols: usize,
+        /// What sets the expected shape.
+        hint: String,
+    },
+    /// A value is out of its allowed range.
+    #[error("{}{}: field `{field}`: {message}", path.display(), position.map(|p| format!(":{p}")).unwrap_or_default())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Where the field starts, when it can be found.
+        position: Option<Position>,
+        /// The field.
+        field: String,
+        /// What is wrong and what to do.
+        message: String,
+    },
+    /// H∞ synthesis failed.
+    #[error("{}: H∞ synthesis failed: {source}", path.display())]
+    Hinf {
+        /// The design file.
+        path: PathBuf,
+        /// Why.
+        source: HinfError,
+    },
+}

@@ -1,0 +1,187 @@
+//! Model-based PD design rules of Section III.1: the lowest flexible frequencies (11), the
+//! lowest resonance (10), the bandwidth rule (9) and the gains (6).
+//!
+//! (11) with Table II gives ω_panel ≈ 3.70 rad/s, not the 0.0917 rad/s printed in (42); the
+//! design carries the computed value and a note. ω_res (43) is the slosh frequency either way.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::physical::{Panel, PhysicalError, PlantDescription, Slosh};
+
+/// The value of ω_panel printed in (42) (rad/s), which (11) with Table II does not give.
+pub const PAPER_OMEGA_PANEL: f64 = 0.0917;
+
+/// First cantilever-mode coefficient of (11), `(1.8751)² ≈ 3.516`.
+pub const CANTILEVER_COEFFICIENT: f64 = 3.516;
+
+/// Errors of the MB-PD design rules.
+#[derive(Debug, Error)]
+pub enum MbPdError {
+    /// The bandwidth ratio `r = ω_res / ω_h` is below 2 (or not finite).
+    #[error(
+        "bandwidth ratio r = {r} violates (9): the closed-loop bandwidth must be at least two times below ω_res (r ≥ 2, ideally 5)"
+    )]
+    BandwidthRatio {
+        /// The given ratio.
+        r: f64,
+    },
+    /// The damping ratio ζ in (6) is not positive and finite, so `K_D` would not be
+    /// positive definite.
+    #[error(
+        "damping ratio zeta = {zeta} must be positive and finite for K_D in (6) to be positive definite"
+    )]
+    Damping {
+        /// The given ζ.
+        zeta: f64,
+    },
+    /// The plant description is invalid or cannot be read.
+    #[error(transparent)]
+    Physical(#[from] PhysicalError),
+}
+
+/// The MB-PD part of a design file (payload of the `MbPd` plant variant).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MbPdSpec {
+    /// The plant description file, relative to the design file.
+    pub physical: PathBuf,
+    /// `r = ω_res / ω_h` in (9): at least 2 (the paper's choice (44)), ideally 5.
+    #[serde(default = "default_bandwidth_ratio")]
+    pub bandwidth_ratio: f64,
+    /// Damping ratio ζ in (6); the paper takes a critically damped response, ζ = 1.
+    #[serde(default = "default_zeta")]
+    pub zeta: f64,
+    /// Whether the law (4)/(12) evaluates `ĉ_h`; `false` sets `ĉ_h = 0`, as the paper does
+    /// for MB-PD/H∞ (Section IV.2).
+    #[serde(default = "default_model_coriolis")]
+    pub model_coriolis: bool,
+}
+
+fn default_bandwidth_ratio() -> f64 {
+    2.0
+}
+
+fn default_zeta() -> f64 {
+    1.0
+}
+
+fn default_model_coriolis() -> bool {
+    true
+}
+
+/// The result of the MB-PD rules: gains (6) and the frequencies of (9)–(11).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MbPdDesign {
+    /// Diagonal of `K_P`, `k_p,i = ω_h,i²` (6).
+    pub kp: Vec<f64>,
+    /// Diagonal of `K_D`, `k_d,i = 2 ζ_i ω_h,i` (6).
+    pub kd: Vec<f64>,
+    /// ω_panel from (11) and Table II, as computed (rad/s).
+    pub omega_panel: f64,
+    /// ω_slosh from (11) (rad/s).
+    pub omega_slosh: f64,
+    /// ω_res = min(ω_panel, ω_slosh) (10) (rad/s).
+    pub omega_res: f64,
+    /// ω_h = ω_res / r (9) (rad/s).
+    pub omega_h: f64,
+    /// The damping ratio ζ used in (6).
+    pub zeta: f64,
+    /// The bandwidth ratio r used in (9).
+    pub bandwidth_ratio: f64,
+    /// Whether the law evaluates `ĉ_h`.
+    pub model_coriolis: bool,
+    /// Remarks for the user, such as the disagreement with (42).
+    pub notes: Vec<String>,
+}
+
+/// Cross-sectional area moment of inertia of the panel, `I = W H³ / 12` (m⁴).
+pub fn panel_area_moment(panel: &Panel) -> f64 {
+    panel.w * panel.h.powi(3) / 12.0
+}
+
+/// Mass per unit length of the panel, `σ = ρ W H` (kg/m).
+pub fn panel_mass_per_length(panel: &Panel) -> f64 {
+    panel.rho * panel.w * panel.h
+}
+
+/// Lowest panel frequency (11), `ω_panel = 3.516 √(E I / (σ L⁴))` (rad/s).
+pub fn omega_panel(panel: &Panel) -> f64 {
+    CANTILEVER_COEFFICIENT
+        * (panel.e * panel_area_moment(panel) / (panel_mass_per_length(panel) * panel.l.powi(4)))
+            .sqrt()
+}
+
+/// Lowest slosh frequency (11), `ω_slosh = √(k_slosh / m_slosh)` (rad/s).
+pub fn omega_slosh(slosh: &Slosh) -> f64 {
+    (slosh.k / slosh.m).sqrt()
+}
+
+/// Lowest resonance of the flexible dynamics (10), `ω_res = min(ω_panel, ω_slosh)`.
+pub fn omega_res(omega_panel: f64, omega_slosh: f64) -> f64 {
+    omega_panel.min(omega_slosh)
+}
+
+/// Closed-loop bandwidth by (9), `ω_h = ω_res / r` with `r ≥ 2`.
+pub fn omega_h(omega_res: f64, bandwidth_ratio: f64) -> Result<f64, MbPdError> {
+    if !(bandwidth_ratio.is_finite() && bandwidth_ratio >= 2.0) {
+        return Err(MbPdError::BandwidthRatio { r: bandwidth_ratio });
+    }
+    Ok(omega_res / bandwidth_ratio)
+}
+
+/// Gains (6): `(k_p, k_d) = (ω_h², 2 ζ ω_h)`.
+pub fn pd_gains(omega_h: f64, zeta: f64) -> Result<(f64, f64), MbPdError> {
+    if !(zeta.is_finite() && zeta > 0.0) {
+        return Err(MbPdError::Damping { zeta });
+    }
+    Ok((omega_h * omega_h, 2.0 * zeta * omega_h))
+}
+
+impl MbPdSpec {
+    /// Loads the plant description this spec refers to, relative to `design_file`.
+    pub fn load_plant(&self, design_file: &Path) -> Result<PlantDescription, PhysicalError> {
+        PlantDescription::load_for_design(design_file, &self.physical)
+    }
+
+    /// Applies (6), (9)–(11) to the plant description (which is validated first); every joint
+    /// gets the same ω_h and ζ, as in (44)–(45).
+    pub fn design(&self, plant: &PlantDescription) -> Result<MbPdDesign, MbPdError> {
+        plant.validate()?;
+        let omega_panel = omega_panel(&plant.panel);
+        let omega_slosh = omega_slosh(&plant.slosh);
+        let omega_res = omega_res(omega_panel, omega_slosh);
+        let omega_h = omega_h(omega_res, self.bandwidth_ratio)?;
+        let (kp, kd) = pd_gains(omega_h, self.zeta)?;
+        let n = plant.joints();
+        let mut notes = vec![format!(
+            "omega_panel = {omega_panel:.6} rad/s is computed from (11) with Table II \
+             (I = W H^3/12, sigma = rho W H); the paper prints {PAPER_OMEGA_PANEL} rad/s in (42), \
+             which (11) with Table II does not give"
+        )];
+        let limiting = if omega_slosh <= omega_panel {
+            "slosh"
+        } else {
+            "panel"
+        };
+        notes.push(format!("omega_res (10) is the {limiting} frequency"));
+        if !self.model_coriolis {
+            notes.push("c_h is not modelled: the law uses c_h = 0 (Section IV.2)".to_string());
+        }
+        Ok(MbPdDesign {
+            kp: vec![kp; n],
+            kd: vec![kd; n],
+            omega_panel,
+            omega_slosh,
+            omega_res,
+            omega_h,
+            zeta: self.zeta,
+            bandwidth_ratio: self.bandwidth_ratio,
+            model_coriolis: self.model_coriolis,
+            notes,
+        })
+    }
+}

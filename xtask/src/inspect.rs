@@ -1,0 +1,151 @@
+//! `cargo xtask inspect CONTROLLER.ron [--json] [--export m|json]`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use serde_json::{Value, json};
+use synth::controller_file::{ControllerFile, ControllerKind, PartitionedPlant, Realization};
+
+/// Export formats of a realization.
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum Export {
+    /// Octave/MATLAB script: `K = ss(A, B, C, D)`.
+    M,
+    /// Plain JSON `{a, b, c, d}` for python-control.
+    Json,
+}
+
+/// Arguments of `inspect`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The controller file.
+    file: PathBuf,
+    /// Print the whole file as JSON.
+    #[arg(long, conflicts_with = "export")]
+    json: bool,
+    /// Write the controller realization in this format.
+    #[arg(long, value_enum)]
+    export: Option<Export>,
+    /// Where to write the export (default: next to the controller file, `.m` or `.json`).
+    #[arg(long, requires = "export")]
+    output: Option<PathBuf>,
+}
+
+/// Shows, prints as JSON, or exports a controller.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let file = ControllerFile::load(&args.file)?;
+    if let Some(format) = args.export {
+        return export(args, &file, format);
+    }
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&to_json(&file))?);
+        return Ok(());
+    }
+    print_summary(&file);
+    Ok(())
+}
+
+/// The JSON view: `name`, `kind`, and for H∞ kinds `gamma`, `gamma_opt`,
+/// `controller: {a,b,c,d}`, `plant: {a,b,c,d,nmeas,ncon}`, `certificate`.
+fn to_json(file: &ControllerFile) -> Value {
+    let mut v = json!({
+        "format": file.format,
+        "name": file.name,
+        "kind": file.controller.kind_name(),
+        "design_hash": file.design_hash,
+        "toolchain_version": file.toolchain_version,
+        "synthesis_time_s": file.synthesis_time_s,
+    });
+    match &file.controller {
+        ControllerKind::Hinf(h) => {
+            v["gamma"] = json!(h.gamma);
+            v["gamma_opt"] = json!(h.gamma_opt);
+            v["iterations"] = json!(h.iterations);
+            v["controller"] = realization_json(&h.controller);
+            v["plant"] = plant_json(&h.plant);
+            v["certificate"] = serde_json::to_value(&h.certificate).unwrap_or(Value::Null);
+        }
+    }
+    v
+}
+
+fn realization_json(r: &Realization) -> Value {
+    json!({ "a": r.a.rows(), "b": r.b.rows(), "c": r.c.rows(), "d": r.d.rows() })
+}
+
+fn plant_json(p: &PartitionedPlant) -> Value {
+    json!({ "a": p.a.rows(), "b": p.b.rows(), "c": p.c.rows(), "d": p.d.rows(), "nmeas": p.nmeas, "ncon": p.ncon })
+}
+
+fn print_summary(file: &ControllerFile) {
+    println!("name         {}", file.name);
+    println!("kind         {}", file.controller.kind_name());
+    println!("design hash  {}", file.design_hash);
+    println!("toolchain    {}", file.toolchain_version);
+    match &file.controller {
+        ControllerKind::Hinf(h) => {
+            let c = &h.certificate;
+            println!("gamma        {:.9e}  (gamma_opt {:.9e})", h.gamma, h.gamma_opt);
+            println!(
+                "controller   order {}, {} measurements → {} controls",
+                h.controller.a.nrows(),
+                h.plant.nmeas,
+                h.plant.ncon
+            );
+            println!("plant        {} states, {} inputs, {} outputs", h.plant.a.nrows(), h.plant.b.ncols(), h.plant.c.nrows());
+            println!(
+                "certificate  abscissa {:.4e}; ‖P⋆K‖∞ {:.9e} (upper {:.9e}) at ω = {:.4e} rad/s; ratio to γ {:.8}",
+                c.closed_loop_abscissa, c.closed_loop_hinf_norm, c.closed_loop_hinf_norm_upper, c.peak_frequency, c.norm_over_gamma
+            );
+            println!(
+                "riccati      X: residual {:.2e}, condition {:.2e}, basis {:.2e}, min eig {:.3e}",
+                c.x_residual, c.x_condition, c.x_basis_condition, c.x_min_eig
+            );
+            println!(
+                "             Y: residual {:.2e}, condition {:.2e}, basis {:.2e}, min eig {:.3e};  ρ(XY)/γ² {:.6}",
+                c.y_residual, c.y_condition, c.y_basis_condition, c.y_min_eig, c.rho_xy_over_gamma2
+            );
+        }
+    }
+}
+
+fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<()> {
+    let ControllerKind::Hinf(h) = &file.controller;
+    let r = &h.controller;
+    let (text, ext) = match format {
+        Export::M => (octave_script(&file.name, r), "m"),
+        Export::Json => (serde_json::to_string_pretty(&realization_json(r))? + "\n", "json"),
+    };
+    let path = args.output.clone().unwrap_or_else(|| {
+        let stem = args.file.file_name().and_then(|s| s.to_str()).unwrap_or("controller");
+        let stem = stem.strip_suffix(".ron").unwrap_or(stem);
+        args.file.with_file_name(format!("{stem}.{ext}"))
+    });
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
+    println!("{}", path.display());
+    Ok(())
+}
+
+fn octave_script(name: &str, r: &Realization) -> String {
+    let mat = |m: &synth::matrix_rows::MatrixRows, cols: usize| -> String {
+        if m.nrows() == 0 {
+            return format!("zeros(0, {cols})");
+        }
+        let rows: Vec<String> = m
+            .rows()
+            .iter()
+            .map(|row| row.iter().map(|v| format!("{v:.17e}")).collect::<Vec<_>>().join(", "))
+            .collect();
+        format!("[{}]", rows.join("; ...\n     "))
+    };
+    let n = r.a.nrows();
+    let (ny, nu) = (r.d.nrows(), r.d.ncols());
+    format!(
+        "% Controller {name}: u = K y, exported by ffsms toolchain {}.\nA = {};\nB = {};\nC = {};\nD = {};\nA = reshape(A, {n}, {n}); B = reshape(B, {n}, {nu}); C = reshape(C, {ny}, {n});\nK = ss(A, B, C, D);\n",
+        env!("CARGO_PKG_VERSION"),
+        mat(&r.a, n),
+        mat(&r.b, nu),
+        mat(&r.c, n),
+        mat(&r.d, nu),
+    )
+}
