@@ -92,10 +92,19 @@ fn print_summary(file: &ControllerFile) {
                 h.plant.nmeas,
                 h.plant.ncon
             );
-            println!("plant        {} states, {} inputs, {} outputs", h.plant.a.nrows(), h.plant.b.ncols(), h.plant.c.nrows());
+            println!(
+                "plant        {} states, {} inputs, {} outputs",
+                h.plant.a.nrows(),
+                h.plant.b.ncols(),
+                h.plant.c.nrows()
+            );
             println!(
                 "certificate  abscissa {:.4e}; ‖P⋆K‖∞ {:.9e} (upper {:.9e}) at ω = {:.4e} rad/s; ratio to γ {:.8}",
-                c.closed_loop_abscissa, c.closed_loop_hinf_norm, c.closed_loop_hinf_norm_upper, c.peak_frequency, c.norm_over_gamma
+                c.closed_loop_abscissa,
+                c.closed_loop_hinf_norm,
+                c.closed_loop_hinf_norm_upper,
+                c.peak_frequency,
+                c.norm_over_gamma
             );
             println!(
                 "riccati      X: residual {:.2e}, condition {:.2e}, basis {:.2e}, min eig {:.3e}",
@@ -117,7 +126,11 @@ fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<
         Export::Json => (serde_json::to_string_pretty(&realization_json(r))? + "\n", "json"),
     };
     let path = args.output.clone().unwrap_or_else(|| {
-        let stem = args.file.file_name().and_then(|s| s.to_str()).unwrap_or("controller");
+        let stem = args
+            .file
+            .file_name()
+            .and_then(|s| s.to_str())
+            .unwrap_or("controller");
         let stem = stem.strip_suffix(".ron").unwrap_or(stem);
         args.file.with_file_name(format!("{stem}.{ext}"))
     });
@@ -134,7 +147,12 @@ fn octave_script(name: &str, r: &Realization) -> String {
         let rows: Vec<String> = m
             .rows()
             .iter()
-            .map(|row| row.iter().map(|v| format!("{v:.17e}")).collect::<Vec<_>>().join(", "))
+            .map(|row| {
+                row.iter()
+                    .map(|v| format!("{v:.17e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            })
             .collect();
         format!("[{}]", rows.join("; ...\n     "))
     };

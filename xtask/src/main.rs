@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod inspect;
+mod model;
 mod synth_cmd;
 
 #[derive(Parser)]
@@ -20,6 +21,8 @@ enum Command {
     Synth(synth_cmd::Args),
     /// Show a controller file, print it as JSON, or export its realization.
     Inspect(inspect::Args),
+    /// Evaluate the reduced joint-space model (1) at one state: H, c_h, g_h, theta0_dot.
+    Model(model::Args),
 }
 
 fn main() -> ExitCode {
@@ -28,6 +31,7 @@ fn main() -> ExitCode {
     let result = match &cli.command {
         Command::Synth(args) => synth_cmd::run(args),
         Command::Inspect(args) => inspect::run(args),
+        Command::Model(args) => model::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -23,14 +23,20 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let design = Design::load(&args.design)?;
     let file = synth::pipeline::synthesize_design(&design)?;
-    let path = file.write(&args.out).with_context(|| format!("writing the controller of {}", args.design.display()))?;
+    let path = file
+        .write(&args.out)
+        .with_context(|| format!("writing the controller of {}", args.design.display()))?;
     if !args.quiet {
         match &file.controller {
             ControllerKind::Hinf(h) => {
                 let c = &h.certificate;
                 println!("design       {}", file.name);
                 println!("gamma_opt    {:.9e}", h.gamma_opt);
-                println!("gamma        {:.9e}  (delivered, {:+.2e} relative)", h.gamma, h.gamma / h.gamma_opt - 1.0);
+                println!(
+                    "gamma        {:.9e}  (delivered, {:+.2e} relative)",
+                    h.gamma,
+                    h.gamma / h.gamma_opt - 1.0
+                );
                 println!("iterations   {}", h.iterations);
                 println!("time         {:.3} ms", file.synthesis_time_s * 1e3);
                 println!(

@@ -70,9 +70,7 @@ impl Appendage {
             index,
             mass: m.mass,
             b0: m.mass * p + m.first_moment * u,
-            b0_b0: m.mass * p.norm_squared()
-                + 2.0 * m.first_moment * p.dot(&u)
-                + m.second_moment,
+            b0_b0: m.mass * p.norm_squared() + 2.0 * m.first_moment * p.dot(&u) + m.second_moment,
             psi: m.shape * n,
             b0_psi: m.shape * p.dot(&n),
             b0_cross_psi: m.shape * cross(&p, &n) + m.moment_shape,
@@ -107,12 +105,7 @@ impl Appendage {
     }
 
     /// Adds ∫JᵀJ dm to the mass matrix, J = ∂v/∂Q̇ over (x₀, y₀, θ₀, ξ).
-    pub fn add_mass_matrix<const N: usize>(
-        &self,
-        m: &mut SMatrix<f64, N, N>,
-        rot: &Matrix2<f64>,
-        xi: f64,
-    ) {
+    pub fn add_mass_matrix<const N: usize>(&self, m: &mut SMatrix<f64, N, N>, rot: &Matrix2<f64>, xi: f64) {
         let e = self.index;
         let turn = perp(&self.first_moment(rot, xi));
         let psi = rot * self.psi;

@@ -23,15 +23,9 @@ impl ChainCoefficients {
         let r0 = params.base.r0;
         let masses = [params.base.mass, l1.mass, l2.mass];
         let inertias = [params.base.inertia, l1.inertia, l2.inertia];
-        let a = [
-            [0.0, 0.0, 0.0],
-            [r0, l1.l, 0.0],
-            [r0, l1.l + l1.r, l2.l],
-        ];
+        let a = [[0.0, 0.0, 0.0], [r0, l1.l, 0.0], [r0, l1.l + l1.r, l2.l]];
         let total: f64 = masses.iter().sum();
-        let b: [f64; 3] = std::array::from_fn(|j| {
-            (0..3).map(|i| masses[i] * a[i][j]).sum::<f64>() / total
-        });
+        let b: [f64; 3] = std::array::from_fn(|j| (0..3).map(|i| masses[i] * a[i][j]).sum::<f64>() / total);
         let w = std::array::from_fn(|j| {
             std::array::from_fn(|k| {
                 let translational: f64 = (0..3)

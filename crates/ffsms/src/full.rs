@@ -218,8 +218,11 @@ impl FullModel {
             }
             m += body.mass * jac.transpose() * jac;
             b += body.mass * jac.transpose() * accel;
-            m.view_mut((coordinate::THETA0, coordinate::THETA0), (body.frames, body.frames))
-                .add_scalar_mut(body.inertia);
+            m.view_mut(
+                (coordinate::THETA0, coordinate::THETA0),
+                (body.frames, body.frames),
+            )
+            .add_scalar_mut(body.inertia);
         }
         let rot0 = &frames.rot[0];
         for a in self.appendages() {
@@ -258,12 +261,7 @@ impl FullModel {
     }
 
     /// Applied generalized forces f: τ on q₁, q₂, spring and damper forces on η and s.
-    pub fn generalized_forces(
-        &self,
-        q: &Coordinates,
-        qd: &Coordinates,
-        tau: &Vector2<f64>,
-    ) -> Coordinates {
+    pub fn generalized_forces(&self, q: &Coordinates, qd: &Coordinates, tau: &Vector2<f64>) -> Coordinates {
         let mut f = Coordinates::zeros();
         f[coordinate::Q1] = tau[0];
         f[coordinate::Q2] = tau[1];
@@ -290,11 +288,7 @@ impl FullModel {
     }
 
     /// ẋ = [Q̇; Q̈] for joint torques τ (N m).
-    pub fn state_derivative(
-        &self,
-        x: &FullState,
-        tau: &Vector2<f64>,
-    ) -> Result<FullState, ModelError> {
+    pub fn state_derivative(&self, x: &FullState, tau: &Vector2<f64>) -> Result<FullState, ModelError> {
         let q: Coordinates = x.fixed_rows::<COORDINATES>(0).into_owned();
         let qd = self.active_rates(&x.fixed_rows::<COORDINATES>(COORDINATES).into_owned());
         let qdd = self.accelerations(&q, &qd, tau)?;
@@ -332,7 +326,10 @@ impl FullModel {
         let frames = Frames::new(q);
         let r0 = Vector2::new(q[coordinate::X0], q[coordinate::Y0]);
         let bodies = self.bodies.iter().map(|body| {
-            body.mass * (0..body.frames).map(|j| frames.rot[j] * body.arms[j]).sum::<Vector2<f64>>()
+            body.mass
+                * (0..body.frames)
+                    .map(|j| frames.rot[j] * body.arms[j])
+                    .sum::<Vector2<f64>>()
         });
         let appendages = self
             .appendages()
@@ -354,8 +351,8 @@ impl FullModel {
     /// about the origin: x₀, y₀ and the base rates ẋ₀, ẏ₀, θ̇₀ are solved for.
     pub fn consistent_state(&self, ic: &InitialConditions) -> Result<FullState, ModelError> {
         let values = [
-            ic.theta0, ic.q[0], ic.q[1], ic.qd[0], ic.qd[1], ic.h_cm, ic.panel.0, ic.panel.1,
-            ic.slosh.0, ic.slosh.1,
+            ic.theta0, ic.q[0], ic.q[1], ic.qd[0], ic.qd[1], ic.h_cm, ic.panel.0, ic.panel.1, ic.slosh.0,
+            ic.slosh.1,
         ];
         if values.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFinite {

@@ -66,10 +66,7 @@ impl InertiaBlocks {
         let d12 = d22 + w12 * t.c2;
         let d11 = w[1][1] + d22 + 2.0 * w12 * t.c2;
         Self {
-            d0: w[0][0]
-                + w[1][1]
-                + d22
-                + 2.0 * (w01 * t.c1 + w12 * t.c2 + w02 * t.c12),
+            d0: w[0][0] + w[1][1] + d22 + 2.0 * (w01 * t.c1 + w12 * t.c2 + w02 * t.c12),
             d_q: Vector2::new(d11 + w01 * t.c1 + w02 * t.c12, d12 + w02 * t.c12),
             d_qq: Matrix2::new(d11, d12, d12, d22),
         }
@@ -83,10 +80,7 @@ impl InertiaBlocksGradient {
         Self {
             d0: Vector2::new(-2.0 * (a + c), -2.0 * (b + c)),
             d_q: Matrix2::new(-a - c, -2.0 * b - c, -c, -b - c),
-            d_qq: [
-                Matrix2::zeros(),
-                Matrix2::new(-2.0 * b, -b, -b, 0.0),
-            ],
+            d_qq: [Matrix2::zeros(), Matrix2::new(-2.0 * b, -b, -b, 0.0)],
         }
     }
 }

@@ -252,7 +252,11 @@ mod tests {
     fn errors_are_reported() {
         let x0 = Vector2::new(1.0, 0.0);
         let mut failing = |t: f64, x: &Vector2<f64>| {
-            if t > 1.0 { Err("boom") } else { Ok(Vector2::new(x[1], -x[0])) }
+            if t > 1.0 {
+                Err("boom")
+            } else {
+                Ok(Vector2::new(x[1], -x[0]))
+            }
         };
         let dp = DormandPrince::new(1e-8, 1e-10);
         assert_eq!(
@@ -263,17 +267,11 @@ mod tests {
             dp.integrate(&mut oscillator, 1.0, &x0, 0.0),
             Err(IntegrationError::InvalidSetup(_))
         ));
-        let tiny = DormandPrince {
-            max_steps: 3,
-            ..dp
-        };
+        let tiny = DormandPrince { max_steps: 3, ..dp };
         assert!(matches!(
             tiny.integrate(&mut oscillator, 0.0, &x0, 100.0),
             Err(IntegrationError::TooManySteps { .. })
         ));
-        assert_eq!(
-            dp.integrate(&mut oscillator, 0.0, &x0, 0.0).unwrap().0,
-            x0
-        );
+        assert_eq!(dp.integrate(&mut oscillator, 0.0, &x0, 0.0).unwrap().0, x0);
     }
 }

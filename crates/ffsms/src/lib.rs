@@ -28,13 +28,17 @@ mod path;
 pub mod quadrature;
 mod reduced;
 
+/// The linear-algebra crate of this API (fixed-size vectors and matrices), re-exported so that
+/// callers use the same version.
+pub use nalgebra;
+
 pub use error::ModelError;
 pub use full::{Coordinates, FullModel, FullState, InitialConditions, coordinate};
 pub use inertia::{InertiaBlocks, InertiaBlocksGradient};
 pub use jacobian::GeneralizedJacobian;
 pub use lpv::{QuasiLpv, SchedulingParameters};
 pub use parameters::{
-    BaseParameters, LinkParameters, MassAccounting, Mount, PanelParameters, Parameters,
-    Perturbation, SloshParameters,
+    BaseParameters, LinkParameters, MassAccounting, Mount, PanelParameters, Parameters, Perturbation,
+    SloshParameters,
 };
 pub use reduced::{ReducedModel, ReducedTerms};

@@ -54,28 +54,18 @@ impl QuasiLpv {
         let d0 = self.model.inertia_blocks(q).d0;
         let scale = self.h_cm * self.h_cm / (d0 * d0);
         let s12 = w[0][2] * sinc(q[0] + q[1]);
-        scale
-            * Matrix2::new(
-                w[0][1] * sinc(q[0]) + s12,
-                s12,
-                s12,
-                w[1][2] * sinc(q[1]) + s12,
-            )
+        scale * Matrix2::new(w[0][1] * sinc(q[0]) + s12, s12, s12, w[1][2] * sinc(q[1]) + s12)
     }
 
     /// ρ(x) = (ρ₁, …, ρ₈) of (48) at x = [q₁, q₂, q̇₁, q̇₂] (25).
-    pub fn scheduling_parameters(
-        &self,
-        x: &Vector4<f64>,
-    ) -> Result<SchedulingParameters, ModelError> {
+    pub fn scheduling_parameters(&self, x: &Vector4<f64>) -> Result<SchedulingParameters, ModelError> {
         let q = Vector2::new(x[0], x[1]);
         let qd = Vector2::new(x[2], x[3]);
         let m = self.model.inertia_with_gradient(&q);
         let velocity = christoffel(&m.dh, &qd) + self.h_cm * m.gyroscopic();
-        let h_inv = m
-            .h
-            .try_inverse()
-            .ok_or(ModelError::NotPositiveDefinite { which: "reduced" })?;
+        let h_inv =
+            m.h.try_inverse()
+                .ok_or(ModelError::NotPositiveDefinite { which: "reduced" })?;
         let position = -h_inv * self.g_h_factor(&q);
         let velocity = -h_inv * velocity;
         Ok(SchedulingParameters::from_column_slice(&[

@@ -108,10 +108,10 @@ impl PanelParameters {
     /// With Table II this is about 3.70 rad/s, not the 0.0917 rad/s printed in (42).
     pub fn first_mode_frequency(&self) -> f64 {
         let beta_l = crate::panel::first_cantilever_eigenvalue();
-        beta_l * beta_l
-            * (self.youngs_modulus * self.area_moment()
-                / (self.mass_per_length() * self.length.powi(4)))
-            .sqrt()
+        beta_l
+            * beta_l
+            * (self.youngs_modulus * self.area_moment() / (self.mass_per_length() * self.length.powi(4)))
+                .sqrt()
     }
 }
 
@@ -435,10 +435,7 @@ mod tests {
         let p = Parameters::nominal();
         let mut f = [1.0; PERTURBABLE_COUNT];
         f[4] = -1.0;
-        assert!(matches!(
-            p.scaled(&f),
-            Err(ModelError::InvalidParameter { .. })
-        ));
+        assert!(matches!(p.scaled(&f), Err(ModelError::InvalidParameter { .. })));
         assert!(p.perturbed(0, 1.5).is_err());
         assert!(p.perturbed(0, f64::NAN).is_err());
         let mut q = p;

@@ -67,8 +67,7 @@ impl InertiaWithGradient {
     /// G = ∂a/∂q − (∂a/∂q)ᵀ with a = D_q / D₀ and (∂a/∂q)ᵢₖ = ∂aᵢ/∂qₖ.
     pub(crate) fn gyroscopic(&self) -> Matrix2<f64> {
         let d0 = self.blocks.d0;
-        let da = self.gradient.d_q / d0
-            - self.blocks.d_q * self.gradient.d0.transpose() / (d0 * d0);
+        let da = self.gradient.d_q / d0 - self.blocks.d_q * self.gradient.d0.transpose() / (d0 * d0);
         da - da.transpose()
     }
 }
@@ -124,10 +123,7 @@ impl ReducedModel {
     pub fn terms(&self, h_cm: f64, q: &Vector2<f64>, qd: &Vector2<f64>) -> ReducedTerms {
         let m = self.inertia_with_gradient(q);
         let h_dot = m.dh[0] * qd[0] + m.dh[1] * qd[1];
-        let quadratic = Vector2::new(
-            qd.dot(&(m.dh[0] * qd)),
-            qd.dot(&(m.dh[1] * qd)),
-        );
+        let quadratic = Vector2::new(qd.dot(&(m.dh[0] * qd)), qd.dot(&(m.dh[1] * qd)));
         let c_h = h_dot * qd - 0.5 * quadratic + h_cm * (m.gyroscopic() * qd);
         let d0 = m.blocks.d0;
         let g_h = -(h_cm * h_cm) / (2.0 * d0 * d0) * m.gradient.d0;
@@ -149,10 +145,9 @@ impl ReducedModel {
         tau: &Vector2<f64>,
     ) -> Result<Vector2<f64>, ModelError> {
         let t = self.terms(h_cm, q, qd);
-        let chol = t
-            .h
-            .cholesky()
-            .ok_or(ModelError::NotPositiveDefinite { which: "reduced" })?;
+        let chol =
+            t.h.cholesky()
+                .ok_or(ModelError::NotPositiveDefinite { which: "reduced" })?;
         Ok(chol.solve(&(tau - t.c_h - t.g_h)))
     }
 }

@@ -32,8 +32,16 @@ fn invariants(p: &Parameters, x: &FullState) -> (f64, f64) {
 fn assert_conserved(p: &Parameters, model: &FullModel, x0: &FullState, x1: &FullState) {
     let (e0, h0) = invariants(p, x0);
     let (e1, h1) = invariants(p, x1);
-    assert!((model.energy(x0) / e0 - 1.0).abs() < 1e-12);
-    assert!((model.angular_momentum(x0) / h0 - 1.0).abs() < 1e-12);
+    assert!(
+        (model.energy(x0) / e0 - 1.0).abs() < 1e-12,
+        "{} vs {e0}",
+        model.energy(x0)
+    );
+    assert!(
+        (model.angular_momentum(x0) / h0 - 1.0).abs() < 1e-12,
+        "{} vs {h0}",
+        model.angular_momentum(x0)
+    );
     assert!((h0 / 25.0 - 1.0).abs() < 1e-12);
     assert!(((e1 - e0) / e0).abs() < 1e-9, "energy {e0} -> {e1}");
     assert!(((h1 - h0) / h0).abs() < 1e-9, "momentum {h0} -> {h1}");
@@ -48,7 +56,7 @@ fn energy_and_angular_momentum_are_conserved_rk4() {
     let (p, model, x0) = free_motion_setup();
     let tau = Vector2::zeros();
     let mut f = |_t: f64, x: &FullState| model.state_derivative(x, &tau);
-    let x1 = rk4(&mut f, 0.0, &x0, 100.0, 100_000).unwrap();
+    let x1 = rk4(&mut f, 0.0, &x0, 100.0, 200_000).unwrap();
     assert_conserved(&p, &model, &x0, &x1);
 }
 
@@ -57,7 +65,7 @@ fn energy_and_angular_momentum_are_conserved_dormand_prince() {
     let (p, model, x0) = free_motion_setup();
     let tau = Vector2::zeros();
     let mut f = |_t: f64, x: &FullState| model.state_derivative(x, &tau);
-    let (x1, _) = DormandPrince::new(1e-12, 1e-14)
+    let (x1, _) = DormandPrince::new(1e-13, 1e-15)
         .integrate(&mut f, 0.0, &x0, 100.0)
         .unwrap();
     assert_conserved(&p, &model, &x0, &x1);

@@ -111,8 +111,7 @@ fn closed_form_derivatives_match_finite_differences() {
             assert!((fd_dq - g.d_q.column(k)).norm() < 1e-7 * scale);
             let fd_dqq = (bp.d_qq - bm.d_qq) / (2.0 * eps);
             assert!((fd_dqq - g.d_qq[k]).norm() < 1e-7 * scale);
-            let fd_h = (model.reduced_inertia(&(q + e)) - model.reduced_inertia(&(q - e)))
-                / (2.0 * eps);
+            let fd_h = (model.reduced_inertia(&(q + e)) - model.reduced_inertia(&(q - e))) / (2.0 * eps);
             assert!((fd_h - dh[k]).norm() < 1e-7 * model.reduced_inertia(&q).norm());
         }
     }

@@ -104,10 +104,7 @@ fn table_ii_panel_cannot_be_part_of_body_0() {
     p.slosh.mass = 2500.0;
     assert!(matches!(
         FullModel::new(&p),
-        Err(ModelError::InfeasibleMassAccounting {
-            quantity: "mass",
-            ..
-        })
+        Err(ModelError::InfeasibleMassAccounting { quantity: "mass", .. })
     ));
 }
 

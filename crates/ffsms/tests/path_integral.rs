@@ -26,8 +26,7 @@ fn integrand(p: &Parameters, q: Vector2<f64>, dq: Vector2<f64>) -> f64 {
     for i in 0..3 {
         let v = |a: usize, k: usize| pts[i][a].d[k] - com(a, k);
         d0 += masses[i] * (v(0, 0).powi(2) + v(1, 0).powi(2)) + inertias[i];
-        dq_dot += masses[i] * (v(0, 0) * v(0, 1) + v(1, 0) * v(1, 1))
-            + inertias[i] * rotation_rates[i][1];
+        dq_dot += masses[i] * (v(0, 0) * v(0, 1) + v(1, 0) * v(1, 1)) + inertias[i] * rotation_rates[i][1];
     }
     -dq_dot / d0
 }

@@ -56,7 +56,9 @@ fn identity_holds_at_random_states() {
 fn identity_holds_near_zero_joint_angles() {
     let model = ReducedModel::new(&Parameters::nominal()).unwrap();
     let mut r = rng(31);
-    let tiny = [0.0, 1e-300, 1e-15, -1e-12, 1e-9, -1e-6, 1e-4, 9.99e-4, 1.001e-3, -0.01];
+    let tiny = [
+        0.0, 1e-300, 1e-15, -1e-12, 1e-9, -1e-6, 1e-4, 9.99e-4, 1.001e-3, -0.01,
+    ];
     for &a in &tiny {
         for &b in &tiny {
             for h in [0.0, 3.0, -75.0] {
@@ -94,8 +96,14 @@ fn affine_form_and_sinc() {
     let a = state_matrix(&rho);
     let sum = basis.iter().zip(rho.iter()).fold(a0, |acc, (m, r)| acc + m * *r);
     assert_eq!(a, sum);
-    assert_eq!(a.row(2).iter().copied().collect::<Vec<_>>(), vec![1.0, 2.0, 3.0, 4.0]);
-    assert_eq!(a.row(3).iter().copied().collect::<Vec<_>>(), vec![5.0, 6.0, 7.0, 8.0]);
+    assert_eq!(
+        a.row(2).iter().copied().collect::<Vec<_>>(),
+        vec![1.0, 2.0, 3.0, 4.0]
+    );
+    assert_eq!(
+        a.row(3).iter().copied().collect::<Vec<_>>(),
+        vec![5.0, 6.0, 7.0, 8.0]
+    );
     assert_eq!(a[(0, 2)], 1.0);
     assert_eq!(a[(1, 3)], 1.0);
     let b = input_matrix();
@@ -105,6 +113,10 @@ fn affine_form_and_sinc() {
     assert_eq!(sinc(0.0), 1.0);
     for z in [1e-8, 5e-4, 9.9e-4, 1e-3, 1.01e-3, 0.3, -2.0] {
         let reference = if z == 1e-8 { 1.0 } else { f64::sin(z) / z };
-        assert!((sinc(z) - reference).abs() <= 2.3e-16, "{z}: {}", sinc(z) - reference);
+        assert!(
+            (sinc(z) - reference).abs() <= 2.3e-16,
+            "{z}: {}",
+            sinc(z) - reference
+        );
     }
 }

@@ -28,7 +28,10 @@ fn h_is_symmetric_positive_definite_over_a_grid() {
         for i in 0..n {
             for j in 0..n {
                 let step = 2.0 * std::f64::consts::PI / (n - 1) as f64;
-                let q = Vector2::new(-std::f64::consts::PI + i as f64 * step, -std::f64::consts::PI + j as f64 * step);
+                let q = Vector2::new(
+                    -std::f64::consts::PI + i as f64 * step,
+                    -std::f64::consts::PI + j as f64 * step,
+                );
                 let h = model.reduced_inertia(&q);
                 assert_eq!(h[(0, 1)], h[(1, 0)]);
                 let eig = h.symmetric_eigenvalues();

@@ -12,14 +12,18 @@
 //! the singular values cross it, and evaluates `σ̄(G)` at the midpoints of the intervals
 //! between them. When `M` has no imaginary eigenvalue, `γ_lb ≤ ‖G‖∞ ≤ (1 + 2 tol) γ_lb`.
 //!
-//! Candidate imaginary eigenvalues are taken with a loose threshold on their real part and
-//! then confirmed by evaluating the singular values of `G(jω)`, so rounding in the
-//! eigenvalues neither hides a crossing nor invents one.
-
-use faer::Mat;
+//! Candidate imaginary eigenvalues are taken with a loose threshold on their real part, and
+//! the best interval is refined by golden-section search, so rounding in the eigenvalues of
+//! badly scaled Hamiltonians does not hide a crossing. Where a proof is needed (controller
+//! certificates), the upper bound is confirmed by a second route, the bounded-real Riccati
+//! equation (see `synth`).
 
 use crate::linalg::{eigenvalues, eye, hcat, sigma_max_complex, solve, vcat};
 use crate::{LtiError, Matrix, StateSpace};
+
+/// Relative real part `|Re λ|/|λ|` below which an eigenvalue of `M(γ)` is treated as a
+/// possible crossing.
+pub const CANDIDATE_TOL: f64 = 0.05;
 
 /// Settings of the level-set iteration.
 #[derive(Debug, Clone, Copy)]
@@ -32,7 +36,10 @@ pub struct HinfNormOptions {
 
 impl Default for HinfNormOptions {
     fn default() -> Self {
-        Self { rel_tol: 1e-9, max_iterations: 60 }
+        Self {
+            rel_tol: 1e-9,
+            max_iterations: 60,
+        }
     }
 }
 
@@ -51,13 +58,19 @@ pub struct HinfNorm {
 
 /// H∞ norm of a stable system; an unstable system is an error ([`LtiError::Unstable`]).
 pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, LtiError> {
+    crate::linalg::use_sequential_linear_algebra();
     let poles = g.poles()?;
     let abscissa = poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
     if abscissa >= 0.0 {
         return Err(LtiError::Unstable { abscissa });
     }
     let sigma_d = crate::linalg::sigma_max(g.d().as_ref())?;
-    let mut best = HinfNorm { value: sigma_d, upper: f64::INFINITY, peak_frequency: f64::INFINITY, iterations: 0 };
+    let mut best = HinfNorm {
+        value: sigma_d,
+        upper: f64::INFINITY,
+        peak_frequency: f64::INFINITY,
+        iterations: 0,
+    };
     if g.nstates() == 0 || g.ninputs() == 0 || g.noutputs() == 0 {
         best.upper = sigma_d;
         return Ok(best);
@@ -92,41 +105,95 @@ pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, L
     for it in 1..=options.max_iterations {
         best.iterations = it;
         let level = (1.0 + 2.0 * options.rel_tol) * best.value;
-        let crossings = crossing_frequencies(g, level)?;
-        if crossings.is_empty() {
+        let candidates = crossing_frequencies(g, level)?;
+        if candidates.is_empty() {
             best.upper = level;
             return Ok(best);
         }
         let before = best.value;
-        consider(0.5 * crossings[0], &mut best)?;
-        for w in crossings.windows(2) {
-            consider(0.5 * (w[0] + w[1]), &mut best)?;
+        // Evaluate at the candidates, between them and below the first, then refine the best
+        // interval by golden-section search.
+        let mut points = vec![0.5 * candidates[0]];
+        points.extend(candidates.iter().copied());
+        points.extend(candidates.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+        for &w in &points {
+            consider(w, &mut best)?;
         }
-        if best.value <= before {
-            // The crossings did not lead higher: the level is within rounding of the peak.
+        let mut grid = points;
+        grid.push(0.0);
+        grid.push(2.0 * candidates[candidates.len() - 1] + 1.0);
+        grid.sort_by(f64::total_cmp);
+        refine_peak(g, &grid, &mut best)?;
+        if best.value <= before * (1.0 + options.rel_tol) {
+            // The candidates did not lead higher: the level is within rounding of the peak.
             best.upper = level;
             return Ok(best);
         }
     }
-    Err(LtiError::NoConvergence { routine: "H∞ norm level-set iteration" })
+    Err(LtiError::NoConvergence {
+        routine: "H∞ norm level-set iteration",
+    })
 }
 
-/// The frequencies `ω ≥ 0` (sorted) at which some singular value of `G(jω)` equals `level`.
+/// Golden-section search for a maximum of `σ̄(G(jω))` in the interval of `grid` around the
+/// current best frequency.
+fn refine_peak(g: &StateSpace, grid: &[f64], best: &mut HinfNorm) -> Result<(), LtiError> {
+    if !best.peak_frequency.is_finite() {
+        return Ok(());
+    }
+    let k = grid
+        .iter()
+        .position(|&w| w >= best.peak_frequency)
+        .unwrap_or(grid.len() - 1);
+    let (mut lo, mut hi) = (grid[k.saturating_sub(1)], grid[(k + 1).min(grid.len() - 1)]);
+    if !(hi > lo) {
+        return Ok(());
+    }
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = hi - ratio * (hi - lo);
+    let mut x2 = lo + ratio * (hi - lo);
+    let (mut f1, mut f2) = (g.sigma_max(x1)?, g.sigma_max(x2)?);
+    for _ in 0..60 {
+        if hi - lo <= 1e-12 * hi.abs().max(f64::MIN_POSITIVE) {
+            break;
+        }
+        if f1 > f2 {
+            hi = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = hi - ratio * (hi - lo);
+            f1 = g.sigma_max(x1)?;
+        } else {
+            lo = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = lo + ratio * (hi - lo);
+            f2 = g.sigma_max(x2)?;
+        }
+    }
+    for (w, f) in [(x1, f1), (x2, f2)] {
+        if f > best.value {
+            best.value = f;
+            best.peak_frequency = w;
+        }
+    }
+    Ok(())
+}
+
+/// Candidate frequencies `ω ≥ 0` (sorted) at which some singular value of `G(jω)` may equal
+/// `level`: the eigenvalues of `M(level)` near the imaginary axis. The threshold is loose
+/// ([`CANDIDATE_TOL`], plus a floor relative to `‖M‖`) because the imaginary eigenvalues of
+/// a flat peak are ill-conditioned (their sensitivity grows as the crossing angle of `σ̄`
+/// with the level shrinks) and come out with real parts far above rounding; candidates that
+/// are not crossings only cost evaluations of `σ̄(G(jω))`.
 pub fn crossing_frequencies(g: &StateSpace, level: f64) -> Result<Vec<f64>, LtiError> {
     let m = level_set_hamiltonian(g, level)?;
     let scale = crate::linalg::norm_fro(m.as_ref());
-    let mut found: Vec<f64> = Vec::new();
-    for l in eigenvalues(m.as_ref())? {
-        if l.im < 0.0 {
-            continue;
-        }
-        if l.re.abs() > 1e-5 * l.norm() + 1e-12 * scale {
-            continue;
-        }
-        if confirms_crossing(g, l.im, level)? {
-            found.push(l.im);
-        }
-    }
+    let mut found: Vec<f64> = eigenvalues(m.as_ref())?
+        .into_iter()
+        .filter(|l| l.im >= 0.0 && l.re.abs() <= CANDIDATE_TOL * l.norm() + 1e-10 * scale)
+        .map(|l| l.im)
+        .collect();
     found.sort_by(f64::total_cmp);
     found.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs().max(1e-300));
     Ok(found)
@@ -145,14 +212,10 @@ fn level_set_hamiltonian(g: &StateSpace, gamma: f64) -> Result<Matrix, LtiError>
     let m12 = -(b * &r_inv * b.transpose()) * gamma;
     let m21 = c.transpose() * &s_inv * c * gamma;
     let m22 = -a.transpose() + c.transpose() * d * &r_inv * b.transpose();
-    Ok(vcat(&[hcat(&[m11.as_ref(), m12.as_ref()]).as_ref(), hcat(&[m21.as_ref(), m22.as_ref()]).as_ref()]))
-}
-
-/// Whether some singular value of `G(jω)` is within a small relative distance of `level`.
-fn confirms_crossing(g: &StateSpace, omega: f64, level: f64) -> Result<bool, LtiError> {
-    let h: Mat<faer::c64> = g.freq_response(omega)?;
-    let sv = h.singular_values().map_err(|_| LtiError::NoConvergence { routine: "complex singular values" })?;
-    Ok(sv.iter().any(|s| ((s - level) / level).abs() < 1e-4))
+    Ok(vcat(&[
+        hcat(&[m11.as_ref(), m12.as_ref()]).as_ref(),
+        hcat(&[m21.as_ref(), m22.as_ref()]).as_ref(),
+    ]))
 }
 
 /// Largest `σ̄(G(jω))` over a logarithmic grid of `points` frequencies in

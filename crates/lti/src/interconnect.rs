@@ -23,7 +23,10 @@ pub fn series(first: &StateSpace, second: &StateSpace) -> Result<StateSpace, Lti
     let (a1, b1, c1, d1) = (first.a(), first.b(), first.c(), first.d());
     let (a2, b2, c2, d2) = (second.a(), second.b(), second.c(), second.d());
     let z12 = Matrix::zeros(a1.nrows(), a2.ncols());
-    let a = vcat(&[hcat(&[a1.as_ref(), z12.as_ref()]).as_ref(), hcat(&[(b2 * c1).as_ref(), a2.as_ref()]).as_ref()]);
+    let a = vcat(&[
+        hcat(&[a1.as_ref(), z12.as_ref()]).as_ref(),
+        hcat(&[(b2 * c1).as_ref(), a2.as_ref()]).as_ref(),
+    ]);
     let b = vcat(&[b1.as_ref(), (b2 * d1).as_ref()]);
     let c = hcat(&[(d2 * c1).as_ref(), c2.as_ref()]);
     StateSpace::new(a, b, c, d2 * d1)
@@ -178,7 +181,13 @@ pub fn lft_lower(p: &StateSpace, k: &StateSpace, nmeas: usize, ncon: usize) -> R
             k.ninputs()
         )));
     }
-    lft_parts(&pp, k.a().as_ref(), k.b().as_ref(), k.c().as_ref(), k.d().as_ref())
+    lft_parts(
+        &pp,
+        k.a().as_ref(),
+        k.b().as_ref(),
+        k.c().as_ref(),
+        k.d().as_ref(),
+    )
 }
 
 fn lft_parts(
@@ -194,11 +203,21 @@ fn lft_parts(
     let m = solve("D22 DK", (eye(nmeas) - &p.d22 * dk).as_ref(), eye(nmeas).as_ref())?;
     let nmat = eye(ncon) + dk * &m * &p.d22;
     let acl = vcat(&[
-        hcat(&[(&p.a + &p.b2 * dk * &m * &p.c2).as_ref(), (&p.b2 * &nmat * ck).as_ref()]).as_ref(),
+        hcat(&[
+            (&p.a + &p.b2 * dk * &m * &p.c2).as_ref(),
+            (&p.b2 * &nmat * ck).as_ref(),
+        ])
+        .as_ref(),
         hcat(&[(bk * &m * &p.c2).as_ref(), (ak + bk * &m * &p.d22 * ck).as_ref()]).as_ref(),
     ]);
-    let bcl = vcat(&[(&p.b1 + &p.b2 * dk * &m * &p.d21).as_ref(), (bk * &m * &p.d21).as_ref()]);
-    let ccl = hcat(&[(&p.c1 + &p.d12 * dk * &m * &p.c2).as_ref(), (&p.d12 * &nmat * ck).as_ref()]);
+    let bcl = vcat(&[
+        (&p.b1 + &p.b2 * dk * &m * &p.d21).as_ref(),
+        (bk * &m * &p.d21).as_ref(),
+    ]);
+    let ccl = hcat(&[
+        (&p.c1 + &p.d12 * dk * &m * &p.c2).as_ref(),
+        (&p.d12 * &nmat * ck).as_ref(),
+    ]);
     let dcl = &p.d11 + &p.d12 * dk * &m * &p.d21;
     StateSpace::new(acl, bcl, ccl, dcl)
 }

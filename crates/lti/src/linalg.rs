@@ -5,13 +5,27 @@ use faer::{Mat, MatRef, c64};
 
 use crate::{LtiError, Matrix};
 
+/// Runs faer sequentially: the matrices of this toolchain are small (tens of rows), where
+/// dispatching to the rayon pool costs more than it gains. Called by the entry points of
+/// synthesis and norm computation; harmless to call repeatedly.
+pub fn use_sequential_linear_algebra() {
+    if faer::get_global_parallelism() != faer::Par::Seq {
+        faer::set_global_parallelism(faer::Par::Seq);
+    }
+}
+
 /// Checks that every entry of `m` is finite.
 pub fn check_finite(name: &str, m: MatRef<'_, f64>) -> Result<(), LtiError> {
     for j in 0..m.ncols() {
         for i in 0..m.nrows() {
             let v = m[(i, j)];
             if !v.is_finite() {
-                return Err(LtiError::NonFinite { matrix: name.to_string(), row: i, col: j, value: v });
+                return Err(LtiError::NonFinite {
+                    matrix: name.to_string(),
+                    row: i,
+                    col: j,
+                    value: v,
+                });
             }
         }
     }
@@ -45,15 +59,24 @@ pub fn from_rows(name: &str, data: &[Vec<f64>], rows: usize, cols: usize) -> Res
 
 /// Row-major copy of a matrix.
 pub fn to_rows(m: MatRef<'_, f64>) -> Vec<Vec<f64>> {
-    (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect()).collect()
+    (0..m.nrows())
+        .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+        .collect()
 }
 
-/// Eigenvalues of a real square matrix.
+/// Eigenvalues of a real square matrix, computed after a diagonal balancing similarity
+/// ([`balancing_scale`]), which leaves them unchanged in exact arithmetic and makes them
+/// much more accurate for badly scaled matrices such as Hamiltonians of weighted plants.
 pub fn eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<c64>, LtiError> {
-    if a.nrows() == 0 {
+    let n = a.nrows();
+    if n == 0 {
         return Ok(Vec::new());
     }
-    a.eigenvalues().map_err(|_| LtiError::NoConvergence { routine: "eigenvalues" })
+    let d = balancing_scale(a);
+    let balanced = Matrix::from_fn(n, n, |i, j| a[(i, j)] * d[j] / d[i]);
+    balanced.eigenvalues().map_err(|_| LtiError::NoConvergence {
+        routine: "eigenvalues",
+    })
 }
 
 /// Eigenvalues of a real symmetric matrix (the symmetric part is used), ascending.
@@ -63,7 +86,9 @@ pub fn symmetric_eigenvalues(a: MatRef<'_, f64>) -> Result<Vec<f64>, LtiError> {
     }
     let s = symmetric_part(a);
     s.self_adjoint_eigenvalues(faer::Side::Lower)
-        .map_err(|_| LtiError::NoConvergence { routine: "symmetric eigenvalues" })
+        .map_err(|_| LtiError::NoConvergence {
+            routine: "symmetric eigenvalues",
+        })
 }
 
 /// `(A + Aᵀ)/2`.
@@ -76,7 +101,9 @@ pub fn singular_values(a: MatRef<'_, f64>) -> Result<Vec<f64>, LtiError> {
     if a.nrows() == 0 || a.ncols() == 0 {
         return Ok(Vec::new());
     }
-    a.singular_values().map_err(|_| LtiError::NoConvergence { routine: "singular values" })
+    a.singular_values().map_err(|_| LtiError::NoConvergence {
+        routine: "singular values",
+    })
 }
 
 /// Largest singular value (0 for an empty matrix).
@@ -89,7 +116,9 @@ pub fn sigma_max_complex(a: MatRef<'_, c64>) -> Result<f64, LtiError> {
     if a.nrows() == 0 || a.ncols() == 0 {
         return Ok(0.0);
     }
-    let s = a.singular_values().map_err(|_| LtiError::NoConvergence { routine: "complex singular values" })?;
+    let s = a.singular_values().map_err(|_| LtiError::NoConvergence {
+        routine: "complex singular values",
+    })?;
     Ok(s.first().copied().unwrap_or(0.0))
 }
 
@@ -109,7 +138,9 @@ pub fn inverse(name: &str, a: MatRef<'_, f64>) -> Result<Matrix, LtiError> {
     let ok = (0..n).all(|j| (0..n).all(|i| inv[(i, j)].is_finite()));
     let scale = norm_fro(a) * norm_fro(inv.as_ref());
     if !ok || !(scale < 1e15 * n as f64) {
-        return Err(LtiError::IllPosed { what: name.to_string() });
+        return Err(LtiError::IllPosed {
+            what: name.to_string(),
+        });
     }
     Ok(inv)
 }
@@ -121,7 +152,9 @@ pub fn solve(name: &str, a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Matri
         return Ok(Matrix::zeros(0, b.ncols()));
     }
     let x = a.full_piv_lu().solve(b);
-    let ill = || LtiError::IllPosed { what: name.to_string() };
+    let ill = || LtiError::IllPosed {
+        what: name.to_string(),
+    };
     check_finite(name, x.as_ref()).map_err(|_| ill())?;
     let residual = norm_fro((a * &x - b).as_ref());
     let scale = norm_fro(a) * norm_fro(x.as_ref()) + norm_fro(b);
@@ -146,13 +179,19 @@ pub fn transfer_at(
     }
     let m = Mat::<c64>::from_fn(n, n, |i, j| {
         let v = -a[(i, j)];
-        if i == j { c64::new(v + s.re, s.im) } else { c64::new(v, 0.0) }
+        if i == j {
+            c64::new(v + s.re, s.im)
+        } else {
+            c64::new(v, 0.0)
+        }
     });
     let bc = Mat::<c64>::from_fn(n, b.ncols(), |i, j| c64::new(b[(i, j)], 0.0));
     let cc = Mat::<c64>::from_fn(c.nrows(), n, |i, j| c64::new(c[(i, j)], 0.0));
     let x = m.partial_piv_lu().solve(&bc);
     if x.as_ref().norm_l2().is_nan() || !x.as_ref().norm_l2().is_finite() {
-        return Err(LtiError::IllPosed { what: "sI − A (s is a pole)".to_string() });
+        return Err(LtiError::IllPosed {
+            what: "sI − A (s is a pole)".to_string(),
+        });
     }
     Ok(&cc * &x + dc)
 }
@@ -192,7 +231,9 @@ pub fn block_diag(blocks: &[MatRef<'_, f64>]) -> Matrix {
     let mut out = Matrix::zeros(rows, cols);
     let (mut i0, mut j0) = (0, 0);
     for b in blocks {
-        out.as_mut().submatrix_mut(i0, j0, b.nrows(), b.ncols()).copy_from(*b);
+        out.as_mut()
+            .submatrix_mut(i0, j0, b.nrows(), b.ncols())
+            .copy_from(*b);
         i0 += b.nrows();
         j0 += b.ncols();
     }
@@ -202,4 +243,47 @@ pub fn block_diag(blocks: &[MatRef<'_, f64>]) -> Matrix {
 /// Identity matrix of size `n`.
 pub fn eye(n: usize) -> Matrix {
     Matrix::identity(n, n)
+}
+
+/// Diagonal scaling `D` (powers of two) that balances the rows and columns of `A`
+/// (Parlett–Reinsch without permutations).
+pub fn balancing_scale(a: MatRef<'_, f64>) -> Vec<f64> {
+    let n = a.nrows();
+    let mut d = vec![1.0f64; n];
+    for _ in 0..20 {
+        let mut converged = true;
+        for i in 0..n {
+            let (mut col, mut row) = (0.0, 0.0);
+            for j in 0..n {
+                if j != i {
+                    col += (a[(j, i)] * d[i] / d[j]).abs();
+                    row += (a[(i, j)] * d[j] / d[i]).abs();
+                }
+            }
+            if col == 0.0 || row == 0.0 {
+                continue;
+            }
+            let mut f = 1.0;
+            let s = col + row;
+            let (mut c, mut r) = (col, row);
+            while c < r / 2.0 {
+                c *= 2.0;
+                r /= 2.0;
+                f *= 2.0;
+            }
+            while c >= r * 2.0 {
+                c /= 2.0;
+                r *= 2.0;
+                f /= 2.0;
+            }
+            if (c + r) < 0.95 * s {
+                converged = false;
+                d[i] *= f;
+            }
+        }
+        if converged {
+            break;
+        }
+    }
+    d
 }

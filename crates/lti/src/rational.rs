@@ -43,9 +43,7 @@ pub enum RationalError {
         den_degree: usize,
     },
     /// Dividing by the leading denominator coefficient overflows.
-    #[error(
-        "the coefficients overflow when divided by the leading denominator coefficient {leading}"
-    )]
+    #[error("the coefficients overflow when divided by the leading denominator coefficient {leading}")]
     Overflow {
         /// The leading denominator coefficient.
         leading: f64,
@@ -199,15 +197,9 @@ fn balance(a: &mut Matrix, b: &mut Matrix, c: &mut Matrix) {
     for _ in 0..SWEEPS {
         let mut changed = false;
         for i in 0..n {
-            let row: f64 = (0..n)
-                .filter(|&j| j != i)
-                .map(|j| a[(i, j)].abs())
-                .sum::<f64>()
+            let row: f64 = (0..n).filter(|&j| j != i).map(|j| a[(i, j)].abs()).sum::<f64>()
                 + (0..b.ncols()).map(|j| b[(i, j)].abs()).sum::<f64>();
-            let col: f64 = (0..n)
-                .filter(|&j| j != i)
-                .map(|j| a[(j, i)].abs())
-                .sum::<f64>()
+            let col: f64 = (0..n).filter(|&j| j != i).map(|j| a[(j, i)].abs()).sum::<f64>()
                 + (0..c.nrows()).map(|j| c[(j, i)].abs()).sum::<f64>();
             if row == 0.0 || col == 0.0 {
                 continue;

@@ -31,7 +31,12 @@ impl StateSpace {
     /// A static gain `y = D u` (no states).
     pub fn gain(d: Matrix) -> Self {
         let (p, m) = (d.nrows(), d.ncols());
-        Self { a: Matrix::zeros(0, 0), b: Matrix::zeros(0, m), c: Matrix::zeros(p, 0), d }
+        Self {
+            a: Matrix::zeros(0, 0),
+            b: Matrix::zeros(0, m),
+            c: Matrix::zeros(p, 0),
+            d,
+        }
     }
 
     /// Builds a realization from row-major nested slices; shapes and finiteness are checked.
@@ -88,7 +93,11 @@ impl StateSpace {
 
     /// Spectral abscissa `max Re λ(A)` (−∞ for a static gain).
     pub fn spectral_abscissa(&self) -> Result<f64, LtiError> {
-        Ok(self.poles()?.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max))
+        Ok(self
+            .poles()?
+            .iter()
+            .map(|l| l.re)
+            .fold(f64::NEG_INFINITY, f64::max))
     }
 
     /// Whether every pole has a negative real part.
@@ -109,7 +118,13 @@ impl StateSpace {
 
     /// Transfer matrix at a complex point `s` (not a pole).
     pub fn transfer_at(&self, s: faer::c64) -> Result<faer::Mat<faer::c64>, LtiError> {
-        linalg::transfer_at(self.a.as_ref(), self.b.as_ref(), self.c.as_ref(), self.d.as_ref(), s)
+        linalg::transfer_at(
+            self.a.as_ref(),
+            self.b.as_ref(),
+            self.c.as_ref(),
+            self.d.as_ref(),
+            s,
+        )
     }
 
     /// Largest singular value of `G(jω)`.
@@ -121,7 +136,12 @@ impl StateSpace {
     pub fn similarity(&self, t: &Matrix) -> Result<Self, LtiError> {
         check_shape("T", t, self.nstates(), self.nstates())?;
         let t_inv = linalg::inverse("T", t.as_ref())?;
-        Self::new(&t_inv * &self.a * t, &t_inv * &self.b, &self.c * t, self.d.clone())
+        Self::new(
+            &t_inv * &self.a * t,
+            &t_inv * &self.b,
+            &self.c * t,
+            self.d.clone(),
+        )
     }
 
     /// Row-major copy of a matrix, for files and JSON.

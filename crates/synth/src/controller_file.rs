@@ -101,7 +101,14 @@ impl PartitionedPlant {
     /// Copy of a plant.
     pub fn of(p: &lti::StateSpace, nmeas: usize, ncon: usize) -> Self {
         let r = Realization::of(p);
-        Self { a: r.a, b: r.b, c: r.c, d: r.d, nmeas, ncon }
+        Self {
+            a: r.a,
+            b: r.b,
+            c: r.c,
+            d: r.d,
+            nmeas,
+            ncon,
+        }
     }
 }
 
@@ -126,14 +133,20 @@ pub struct HinfController {
 impl ControllerFile {
     /// Reads a controller file, checking its format tag.
     pub fn load(path: &Path) -> Result<Self, SynthError> {
-        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io { path: path.to_path_buf(), source })?;
+        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let file: Self = parse_ron(path, &source)?;
         if file.format != FORMAT {
             return Err(SynthError::Invalid {
                 path: path.to_path_buf(),
                 position: crate::design::locate_field(&source, "format"),
                 field: "format".into(),
-                message: format!("format {:?} is not {FORMAT:?}: re-synthesise the controller with this toolchain", file.format),
+                message: format!(
+                    "format {:?} is not {FORMAT:?}: re-synthesise the controller with this toolchain",
+                    file.format
+                ),
             });
         }
         Ok(file)
@@ -147,13 +160,25 @@ impl ControllerFile {
         };
         std::fs::create_dir_all(dir).map_err(io(dir))?;
         let path = dir.join(format!("{}.controller.ron", self.name));
-        let text = ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default().struct_names(false).compact_arrays(true).extensions(crate::design::ron_extensions()))
-            .map_err(|e| SynthError::Io { path: path.clone(), source: std::io::Error::other(e.to_string()) })?;
+        let text = ron::ser::to_string_pretty(
+            self,
+            ron::ser::PrettyConfig::default()
+                .struct_names(false)
+                .compact_arrays(true)
+                .extensions(crate::design::ron_extensions()),
+        )
+        .map_err(|e| SynthError::Io {
+            path: path.clone(),
+            source: std::io::Error::other(e.to_string()),
+        })?;
         let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io(dir))?;
         tmp.write_all(text.as_bytes()).map_err(io(&path))?;
         tmp.write_all(b"\n").map_err(io(&path))?;
         tmp.as_file().sync_all().map_err(io(&path))?;
-        tmp.persist(&path).map_err(|e| SynthError::Io { path: path.clone(), source: e.error })?;
+        tmp.persist(&path).map_err(|e| SynthError::Io {
+            path: path.clone(),
+            source: e.error,
+        })?;
         Ok(path)
     }
 }

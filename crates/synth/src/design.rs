@@ -79,16 +79,26 @@ pub struct Design {
 impl Design {
     /// Reads and parses a design file.
     pub fn load(path: &Path) -> Result<Self, SynthError> {
-        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io { path: path.to_path_buf(), source })?;
+        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         let file = parse_ron(path, &source)?;
-        let design = Self { path: path.to_path_buf(), source, file };
+        let design = Self {
+            path: path.to_path_buf(),
+            source,
+            file,
+        };
         design.validate_name()?;
         Ok(design)
     }
 
     fn validate_name(&self) -> Result<(), SynthError> {
         let name = &self.file.name;
-        let ok = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+        let ok = !name.is_empty()
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
         if ok {
             Ok(())
         } else {
@@ -96,7 +106,9 @@ impl Design {
                 path: self.path.clone(),
                 position: locate_field(&self.source, "name"),
                 field: "name".into(),
-                message: format!("{name:?} is not a valid name: use letters, digits, '_' and '-' (it becomes a file name)"),
+                message: format!(
+                    "{name:?} is not a valid name: use letters, digits, '_' and '-' (it becomes a file name)"
+                ),
             })
         }
     }
@@ -106,27 +118,34 @@ impl Design {
         let n = g.a.nrows();
         let m = g.b.ncols();
         let p = g.c.nrows();
-        let check = |field: &str, mat: &MatrixRows, rows: usize, cols: usize, hint: &str| -> Result<(), SynthError> {
-            let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
-            if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
-                return Err(SynthError::Shape {
-                    path: self.path.clone(),
-                    position: locate_field(&self.source, field),
-                    field: format!("plant.{field}"),
-                    matrix: field.to_uppercase(),
-                    expected_rows: rows,
-                    expected_cols: cols,
-                    found_rows: mat.nrows(),
-                    found_cols: mat.ncols(),
-                    hint: hint.into(),
-                });
-            }
-            Ok(())
-        };
+        let check =
+            |field: &str, mat: &MatrixRows, rows: usize, cols: usize, hint: &str| -> Result<(), SynthError> {
+                let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
+                if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
+                    return Err(SynthError::Shape {
+                        path: self.path.clone(),
+                        position: locate_field(&self.source, field),
+                        field: format!("plant.{field}"),
+                        matrix: field.to_uppercase(),
+                        expected_rows: rows,
+                        expected_cols: cols,
+                        found_rows: mat.nrows(),
+                        found_cols: mat.ncols(),
+                        hint: hint.into(),
+                    });
+                }
+                Ok(())
+            };
         check("a", &g.a, n, n, "A must be square")?;
         check("b", &g.b, n, m, "B has one row per state, as many as A")?;
         check("c", &g.c, p, n, "C has one column per state, as many as A")?;
-        check("d", &g.d, p, m, "D has as many rows as C and as many columns as B")?;
+        check(
+            "d",
+            &g.d,
+            p,
+            m,
+            "D has as many rows as C and as many columns as B",
+        )?;
         let invalid = |field: &str, message: String| SynthError::Invalid {
             path: self.path.clone(),
             position: locate_field(&self.source, field),
@@ -136,16 +155,23 @@ impl Design {
         if g.ncon == 0 || g.ncon >= m {
             return Err(invalid(
                 "ncon",
-                format!("ncon = {} but the plant has {m} inputs: ncon must be at least 1 and leave at least one exogenous input", g.ncon),
+                format!(
+                    "ncon = {} but the plant has {m} inputs: ncon must be at least 1 and leave at least one exogenous input",
+                    g.ncon
+                ),
             ));
         }
         if g.nmeas == 0 || g.nmeas >= p {
             return Err(invalid(
                 "nmeas",
-                format!("nmeas = {} but the plant has {p} outputs: nmeas must be at least 1 and leave at least one performance output", g.nmeas),
+                format!(
+                    "nmeas = {} but the plant has {p} outputs: nmeas must be at least 1 and leave at least one performance output",
+                    g.nmeas
+                ),
             ));
         }
-        let ss = StateSpace::from_rows(g.a.rows(), g.b.rows(), g.c.rows(), g.d.rows()).map_err(|e| invalid("a", e.to_string()))?;
+        let ss = StateSpace::from_rows(g.a.rows(), g.b.rows(), g.c.rows(), g.d.rows())
+            .map_err(|e| invalid("a", e.to_string()))?;
         Ok((ss, g.nmeas, g.ncon))
     }
 
@@ -153,17 +179,26 @@ impl Design {
     pub fn hash(&self) -> String {
         use sha2::{Digest, Sha256};
         let digest = Sha256::digest(self.source.as_bytes());
-        format!("sha256:{}", digest.iter().map(|b| format!("{b:02x}")).collect::<String>())
+        format!(
+            "sha256:{}",
+            digest.iter().map(|b| format!("{b:02x}")).collect::<String>()
+        )
     }
 }
 
 /// Parses RON text into `T`, turning errors into [`SynthError::Parse`] with line and column.
 pub fn parse_ron<T: serde::de::DeserializeOwned>(path: &Path, source: &str) -> Result<T, SynthError> {
-    ron::Options::default().with_default_extension(ron_extensions()).from_str(source).map_err(|e: ron::error::SpannedError| SynthError::Parse {
-        path: path.to_path_buf(),
-        position: Position { line: e.span.start.line, col: e.span.start.col },
-        message: format!("{}{}", e.code, hint_for(&e.code)),
-    })
+    ron::Options::default()
+        .with_default_extension(ron_extensions())
+        .from_str(source)
+        .map_err(|e: ron::error::SpannedError| SynthError::Parse {
+            path: path.to_path_buf(),
+            position: Position {
+                line: e.span.start.line,
+                col: e.span.start.col,
+            },
+            message: format!("{}{}", e.code, hint_for(&e.code)),
+        })
 }
 
 /// The RON extensions our files use: `Kind(field: …)` for enum variants that hold a struct
@@ -175,7 +210,9 @@ pub fn ron_extensions() -> ron::extensions::Extensions {
 
 fn hint_for(code: &ron::Error) -> &'static str {
     match code {
-        ron::Error::NoSuchStructField { .. } => " (check the spelling; the design file format is in crates/synth/src/design.rs)",
+        ron::Error::NoSuchStructField { .. } => {
+            " (check the spelling; the design file format is in crates/synth/src/design.rs)"
+        }
         ron::Error::MissingStructField { .. } => " (add the field)",
         _ => "",
     }
@@ -189,10 +226,17 @@ pub fn locate_field(source: &str, field: &str) -> Option<Position> {
         let mut start = 0;
         while let Some(off) = code[start..].find(field) {
             let at = start + off;
-            let before_ok = at == 0 || !code[..at].chars().next_back().is_some_and(|c| c.is_alphanumeric() || c == '_');
+            let before_ok = at == 0
+                || !code[..at]
+                    .chars()
+                    .next_back()
+                    .is_some_and(|c| c.is_alphanumeric() || c == '_');
             let rest = code[at + field.len()..].trim_start();
             if before_ok && rest.starts_with(':') {
-                return Some(Position { line: i + 1, col: code[..at].chars().count() + 1 });
+                return Some(Position {
+                    line: i + 1,
+                    col: code[..at].chars().count() + 1,
+                });
             }
             start = at + field.len();
         }

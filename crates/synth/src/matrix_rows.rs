@@ -25,7 +25,11 @@ impl TryFrom<Vec<Vec<f64>>> for MatrixRows {
                     ));
                 }
                 if let Some((j, v)) = r.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                    return Err(format!("matrix entry at row {}, column {} is {v}: entries must be finite", i + 1, j + 1));
+                    return Err(format!(
+                        "matrix entry at row {}, column {} is {v}: entries must be finite",
+                        i + 1,
+                        j + 1
+                    ));
                 }
             }
         }

@@ -30,9 +30,7 @@ pub enum MbPdError {
     },
     /// The damping ratio ζ in (6) is not positive and finite, so `K_D` would not be
     /// positive definite.
-    #[error(
-        "damping ratio zeta = {zeta} must be positive and finite for K_D in (6) to be positive definite"
-    )]
+    #[error("damping ratio zeta = {zeta} must be positive and finite for K_D in (6) to be positive definite")]
     Damping {
         /// The given ζ.
         zeta: f64,
@@ -111,8 +109,7 @@ pub fn panel_mass_per_length(panel: &Panel) -> f64 {
 /// Lowest panel frequency (11), `ω_panel = 3.516 √(E I / (σ L⁴))` (rad/s).
 pub fn omega_panel(panel: &Panel) -> f64 {
     CANTILEVER_COEFFICIENT
-        * (panel.e * panel_area_moment(panel) / (panel_mass_per_length(panel) * panel.l.powi(4)))
-            .sqrt()
+        * (panel.e * panel_area_moment(panel) / (panel_mass_per_length(panel) * panel.l.powi(4))).sqrt()
 }
 
 /// Lowest slosh frequency (11), `ω_slosh = √(k_slosh / m_slosh)` (rad/s).

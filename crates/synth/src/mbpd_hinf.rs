@@ -36,9 +36,7 @@ pub enum MbPdHinfError {
     #[error(transparent)]
     Weight(#[from] WeightError),
     /// A weight block has the wrong number of diagonal entries.
-    #[error(
-        "weight {name} has {found} diagonal entries, but the arm with {joints} joints needs {expected}"
-    )]
+    #[error("weight {name} has {found} diagonal entries, but the arm with {joints} joints needs {expected}")]
     WeightSize {
         /// The weight (`"W_u"`, `"W_e"`, `"W_d"`, `"W_n"`).
         name: &'static str,
@@ -169,11 +167,7 @@ pub fn error_dynamics(kp: &[f64], kd: &[f64]) -> Result<StateSpace, MbPdHinfErro
         (false, false) if i == j => -kd[i - n],
         _ => 0.0,
     });
-    let b = Matrix::from_fn(
-        2 * n,
-        n,
-        |i, j| if i >= n && i - n == j { 1.0 } else { 0.0 },
-    );
+    let b = Matrix::from_fn(2 * n, n, |i, j| if i >= n && i - n == j { 1.0 } else { 0.0 });
     Ok(StateSpace::new(a, b, eye(2 * n), Matrix::zeros(2 * n, n))?)
 }
 

@@ -97,16 +97,19 @@ pub struct PlantDescription {
 }
 
 impl PlantDescription {
-    /// Reads and checks a plant description file.
+    /// Reads and checks a plant description file (RON with the extensions of design files,
+    /// `unwrap_variant_newtypes` and `implicit_some`: `l: 1.0` and `l: Some(1.0)` both work).
     pub fn load(path: &Path) -> Result<Self, PhysicalError> {
         let text = std::fs::read_to_string(path).map_err(|source| PhysicalError::Io {
             path: path.to_path_buf(),
             source,
         })?;
-        let plant: Self = ron::from_str(&text).map_err(|source| PhysicalError::Parse {
-            path: path.to_path_buf(),
-            source: Box::new(source),
-        })?;
+        let plant: Self = ron_options()
+            .from_str(&text)
+            .map_err(|source| PhysicalError::Parse {
+                path: path.to_path_buf(),
+                source: Box::new(source),
+            })?;
         plant.validate()?;
         Ok(plant)
     }
@@ -140,22 +143,12 @@ impl PlantDescription {
                 (_, Some(l)) => positive(format!("bodies[{i}].l"), l)?,
                 (0, None) => {}
                 (_, None) => {
-                    return Err(invalid(
-                        format!("bodies[{i}].l"),
-                        f64::NAN,
-                        "a link needs l",
-                    ));
+                    return Err(invalid(format!("bodies[{i}].l"), f64::NAN, "a link needs l"));
                 }
             }
         }
         let p = &self.panel;
-        for (name, value) in [
-            ("e", p.e),
-            ("rho", p.rho),
-            ("l", p.l),
-            ("w", p.w),
-            ("h", p.h),
-        ] {
+        for (name, value) in [("e", p.e), ("rho", p.rho), ("l", p.l), ("w", p.w), ("h", p.h)] {
             positive(format!("panel.{name}"), value)?;
         }
         let s = &self.slosh;
@@ -178,12 +171,14 @@ pub fn resolve_reference(design_file: &Path, reference: &Path) -> PathBuf {
     }
 }
 
+fn ron_options() -> ron::Options {
+    use ron::extensions::Extensions;
+    ron::Options::default()
+        .with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES | Extensions::IMPLICIT_SOME)
+}
+
 fn invalid(field: String, value: f64, reason: &'static str) -> PhysicalError {
-    PhysicalError::Invalid {
-        field,
-        value,
-        reason,
-    }
+    PhysicalError::Invalid { field, value, reason }
 }
 
 fn positive(field: String, value: f64) -> Result<(), PhysicalError> {

@@ -2,7 +2,9 @@
 
 use std::time::Instant;
 
-use crate::controller_file::{ControllerFile, ControllerKind, FORMAT, HinfController, PartitionedPlant, Realization};
+use crate::controller_file::{
+    ControllerFile, ControllerKind, FORMAT, HinfController, PartitionedPlant, Realization,
+};
 use crate::design::{Design, PlantSpec};
 use crate::error::SynthError;
 use crate::hinf::synthesize;
@@ -14,8 +16,11 @@ pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> 
     let controller = match &design.file.plant {
         PlantSpec::StateSpace(g) => {
             let (plant, nmeas, ncon) = design.generalized_plant(g)?;
-            let d = synthesize(&plant, nmeas, ncon, &design.file.hinf)
-                .map_err(|source| SynthError::Hinf { path: design.path.clone(), source })?;
+            let d =
+                synthesize(&plant, nmeas, ncon, &design.file.hinf).map_err(|source| SynthError::Hinf {
+                    path: design.path.clone(),
+                    source,
+                })?;
             ControllerKind::Hinf(HinfController {
                 gamma: d.gamma,
                 gamma_opt: d.gamma_opt,

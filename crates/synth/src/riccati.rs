@@ -9,7 +9,8 @@
 //!
 //! The stable invariant subspace is found with the matrix sign function (Newton iteration
 //! with determinant scaling, Roberts 1971 / Byers 1987), after a symplectic diagonal
-//! scaling `diag(D, D⁻¹)` that balances `A`. `X` is then the least-squares solution of
+//! scaling `diag(D, D⁻¹)` that balances `A` and gives the quadratic and constant terms equal
+//! norms (weighted plants put them decades apart). `X` is then the least-squares solution of
 //! `[S₁₂; S₂₂ + I] X = −[S₁₁ + I; S₂₁]` for `S = sign(H)`. The result is checked, not
 //! assumed: the relative residual, the closed-loop matrix `A + R X` (it must be stable), and,
 //! when something fails, the Hamiltonian's eigenvalues, to say why `H ∉ dom(Ric)`.
@@ -17,7 +18,7 @@
 use faer::linalg::solvers::{DenseSolveCore, SolveLstsqCore};
 use faer::{Mat, MatRef};
 use lti::Matrix;
-use lti::linalg::{eigenvalues, eye, hcat, norm_fro, singular_values, symmetric_part, vcat};
+use lti::linalg::{balancing_scale, eigenvalues, eye, hcat, norm_fro, singular_values, symmetric_part, vcat};
 
 /// A stabilising Riccati solution with the numbers that qualify it.
 #[derive(Debug, Clone)]
@@ -42,7 +43,9 @@ pub struct CareSolution {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CareFailure {
     /// The Hamiltonian has eigenvalues on or near the imaginary axis.
-    #[error("Hamiltonian has an eigenvalue at {re:.3e} {im:+.3e}j, on or near the imaginary axis (|Re λ|/|λ| = {relative:.1e}), so it is not in dom(Ric)")]
+    #[error(
+        "Hamiltonian has an eigenvalue at {re:.3e} {im:+.3e}j, on or near the imaginary axis (|Re λ|/|λ| = {relative:.1e}), so it is not in dom(Ric)"
+    )]
     ImaginaryAxisEigenvalue {
         /// Real part of the eigenvalue nearest the axis.
         re: f64,
@@ -52,19 +55,25 @@ pub enum CareFailure {
         relative: f64,
     },
     /// The stable subspace is not a graph `[I; X]`: its basis is numerically singular.
-    #[error("the stable invariant subspace is not complementary to [0; I] (basis condition {condition:.1e}), so the Hamiltonian is not in dom(Ric)")]
+    #[error(
+        "the stable invariant subspace is not complementary to [0; I] (basis condition {condition:.1e}), so the Hamiltonian is not in dom(Ric)"
+    )]
     IllConditionedBasis {
         /// Condition number of the basis.
         condition: f64,
     },
     /// The sign iteration did not converge.
-    #[error("matrix sign iteration did not converge in {iterations} steps (eigenvalues close to the imaginary axis)")]
+    #[error(
+        "matrix sign iteration did not converge in {iterations} steps (eigenvalues close to the imaginary axis)"
+    )]
     NoConvergence {
         /// Steps taken.
         iterations: usize,
     },
     /// The computed `X` does not make `A + R X` stable or leaves a large residual.
-    #[error("the computed solution is not stabilising (abscissa of A + RX = {abscissa:.3e}) or inaccurate (relative residual {residual:.1e})")]
+    #[error(
+        "the computed solution is not stabilising (abscissa of A + RX = {abscissa:.3e}) or inaccurate (relative residual {residual:.1e})"
+    )]
     NotStabilising {
         /// Spectral abscissa of `A + R X`.
         abscissa: f64,
@@ -75,6 +84,11 @@ pub enum CareFailure {
 
 const MAX_SIGN_ITERATIONS: usize = 100;
 const RESIDUAL_LIMIT: f64 = 1e-8;
+/// Relative distance `|Re λ|/|λ|` of a closed-loop eigenvalue of `A + RX` from the imaginary
+/// axis below which the split of the Hamiltonian's spectrum is not trusted. Where γ_opt is set
+/// by Hamiltonian eigenvalues reaching the axis, they leave it like `√(γ − γ_opt)`, so this
+/// moves γ_opt by about `AXIS_MARGIN²` relative: nothing.
+const AXIS_MARGIN: f64 = 1e-8;
 
 /// Solves `AᵀX + XA + XRX + Q = 0` for the stabilising `X` (see the module documentation).
 pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<CareSolution, CareFailure> {
@@ -89,7 +103,14 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
             sign_iterations: 0,
         });
     }
-    let d = balancing_scale(a);
+    // Diagonal balancing of A, times the scalar that gives R̃ and Q̃ equal norms.
+    let (rn, qn) = (norm_fro(r), norm_fro(q));
+    let equalise = if rn > 0.0 && qn > 0.0 {
+        (rn / qn).sqrt().sqrt()
+    } else {
+        1.0
+    };
+    let d: Vec<f64> = balancing_scale(a).into_iter().map(|v| v * equalise).collect();
     // Scaled problem: Ã = D⁻¹ A D, R̃ = D⁻¹ R D⁻¹, Q̃ = D Q D, X = D⁻¹ X̃ D⁻¹.
     let a_s = Matrix::from_fn(n, n, |i, j| a[(i, j)] * d[j] / d[i]);
     let r_s = Matrix::from_fn(n, n, |i, j| r[(i, j)] / (d[i] * d[j]));
@@ -99,7 +120,11 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
         hcat(&[(-&q_s).as_ref(), (-a_s.transpose()).as_ref()]).as_ref(),
     ]);
     let diagnose = |fallback: CareFailure| imaginary_axis_diagnosis(ham.as_ref()).unwrap_or(fallback);
-    let (sign, iterations) = matrix_sign(ham.as_ref()).ok_or_else(|| diagnose(CareFailure::NoConvergence { iterations: MAX_SIGN_ITERATIONS }))?;
+    let (sign, iterations) = matrix_sign(ham.as_ref()).ok_or_else(|| {
+        diagnose(CareFailure::NoConvergence {
+            iterations: MAX_SIGN_ITERATIONS,
+        })
+    })?;
 
     let s11 = sign.as_ref().submatrix(0, 0, n, n);
     let s12 = sign.as_ref().submatrix(0, n, n, n);
@@ -107,35 +132,77 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
     let s22 = sign.as_ref().submatrix(n, n, n, n);
     let lhs = vcat(&[s12, (s22 + eye(n)).as_ref()]);
     let rhs = -vcat(&[(s11 + eye(n)).as_ref(), s21]);
-    let sv = singular_values(lhs.as_ref()).map_err(|_| CareFailure::IllConditionedBasis { condition: f64::INFINITY })?;
+    let sv = singular_values(lhs.as_ref()).map_err(|_| CareFailure::IllConditionedBasis {
+        condition: f64::INFINITY,
+    })?;
     let basis_condition = sv[0] / sv[n - 1];
-    if !(basis_condition < 1e12) {
-        return Err(diagnose(CareFailure::IllConditionedBasis { condition: basis_condition }));
+    if !(basis_condition < 1e14) {
+        return Err(diagnose(CareFailure::IllConditionedBasis {
+            condition: basis_condition,
+        }));
     }
     let mut sol = rhs;
-    lhs.as_ref().qr().solve_lstsq_in_place_with_conj(faer::Conj::No, sol.as_mut());
+    lhs.as_ref()
+        .qr()
+        .solve_lstsq_in_place_with_conj(faer::Conj::No, sol.as_mut());
     let x_s = symmetric_part(sol.as_ref().subrows(0, n));
     let x = Matrix::from_fn(n, n, |i, j| x_s[(i, j)] / (d[i] * d[j]));
 
     let residual = relative_residual(a, r, q, x.as_ref());
     let a_cl = a + r * &x;
-    let cl = eigenvalues(a_cl.as_ref()).map_err(|_| CareFailure::NotStabilising { abscissa: f64::NAN, residual })?;
+    let cl = eigenvalues(a_cl.as_ref()).map_err(|_| CareFailure::NotStabilising {
+        abscissa: f64::NAN,
+        residual,
+    })?;
     let closed_loop_abscissa = cl.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
     if !(closed_loop_abscissa < 0.0) || !(residual < RESIDUAL_LIMIT) {
-        return Err(diagnose(CareFailure::NotStabilising { abscissa: closed_loop_abscissa, residual }));
+        return Err(diagnose(CareFailure::NotStabilising {
+            abscissa: closed_loop_abscissa,
+            residual,
+        }));
+    }
+    // A closed-loop eigenvalue within rounding distance of the imaginary axis means the
+    // stable/unstable split is not decidable in double precision: H ∉ dom(Ric) numerically.
+    let floor = 10.0 * f64::EPSILON * norm_fro(ham.as_ref());
+    if let Some(l) = cl.iter().find(|l| l.re.abs() <= AXIS_MARGIN * l.norm() + floor) {
+        return Err(CareFailure::ImaginaryAxisEigenvalue {
+            re: l.re,
+            im: l.im,
+            relative: l.re.abs() / l.norm().max(floor),
+        });
     }
     let sep = 2.0 * cl.iter().map(|l| l.re.abs()).fold(f64::INFINITY, f64::min);
     let xn = norm_fro(x.as_ref());
-    let condition = if xn > 0.0 { (norm_fro(q) + norm_fro(r) * xn * xn) / (xn * sep) } else { 0.0 };
-    Ok(CareSolution { x, residual, basis_condition, condition, closed_loop_abscissa, sign_iterations: iterations })
+    let condition = if xn > 0.0 {
+        (norm_fro(q) + norm_fro(r) * xn * xn) / (xn * sep)
+    } else {
+        0.0
+    };
+    Ok(CareSolution {
+        x,
+        residual,
+        basis_condition,
+        condition,
+        closed_loop_abscissa,
+        sign_iterations: iterations,
+    })
 }
 
 /// Relative residual of the Riccati equation (see [`CareSolution::residual`]).
-pub fn relative_residual(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>, x: MatRef<'_, f64>) -> f64 {
+pub fn relative_residual(
+    a: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: MatRef<'_, f64>,
+) -> f64 {
     let res = a.transpose() * x + x * a + x * r * x + q;
     let xn = norm_fro(x);
     let scale = norm_fro(q) + 2.0 * norm_fro(a) * xn + norm_fro(r) * xn * xn;
-    if scale == 0.0 { 0.0 } else { norm_fro(res.as_ref()) / scale }
+    if scale == 0.0 {
+        0.0
+    } else {
+        norm_fro(res.as_ref()) / scale
+    }
 }
 
 /// Scaled Newton iteration for `sign(H)`; `None` when it does not converge.
@@ -156,7 +223,11 @@ fn matrix_sign(h: MatRef<'_, f64>) -> Option<(Matrix, usize)> {
         }
         let inv = lu.inverse();
         // Determinant scaling while far from convergence; plain Newton near the end.
-        let c = if previous > 1e-2 { (-log_det / m as f64).exp() } else { 1.0 };
+        let c = if previous > 1e-2 {
+            (-log_det / m as f64).exp()
+        } else {
+            1.0
+        };
         let next: Mat<f64> = (&z * c + &inv * (1.0 / c)) * 0.5;
         let size = norm_fro(next.as_ref());
         let change = norm_fro((&next - &z).as_ref()) / size;
@@ -183,48 +254,40 @@ fn imaginary_axis_diagnosis(h: MatRef<'_, f64>) -> Option<CareFailure> {
         rx.total_cmp(&ry)
     })?;
     let relative = nearest.re.abs() / nearest.norm().max(floor);
-    (relative < 1e-6).then_some(CareFailure::ImaginaryAxisEigenvalue { re: nearest.re, im: nearest.im, relative })
+    (relative < 1e-6).then_some(CareFailure::ImaginaryAxisEigenvalue {
+        re: nearest.re,
+        im: nearest.im,
+        relative,
+    })
 }
 
-/// Diagonal scaling `D` (powers of two) that balances the rows and columns of `A`
-/// (Parlett–Reinsch without permutations).
-fn balancing_scale(a: MatRef<'_, f64>) -> Vec<f64> {
-    let n = a.nrows();
-    let mut d = vec![1.0f64; n];
-    for _ in 0..20 {
-        let mut converged = true;
-        for i in 0..n {
-            let (mut col, mut row) = (0.0, 0.0);
-            for j in 0..n {
-                if j != i {
-                    col += (a[(j, i)] * d[i] / d[j]).abs();
-                    row += (a[(i, j)] * d[j] / d[i]).abs();
-                }
-            }
-            if col == 0.0 || row == 0.0 {
-                continue;
-            }
-            let mut f = 1.0;
-            let s = col + row;
-            let (mut c, mut r) = (col, row);
-            while c < r / 2.0 {
-                c *= 2.0;
-                r /= 2.0;
-                f *= 2.0;
-            }
-            while c >= r * 2.0 {
-                c /= 2.0;
-                r *= 2.0;
-                f /= 2.0;
-            }
-            if (c + r) < 0.95 * s {
-                converged = false;
-                d[i] *= f;
-            }
-        }
-        if converged {
-            break;
-        }
+/// Bounded-real lemma: for a stable `G = (A, B, C, D)` with `σ̄(D) < γ`, `‖G‖∞ < γ` exactly
+/// when
+///
+/// ```text
+/// AᵀX + XA + (XB + CᵀD)(γ²I − DᵀD)⁻¹(BᵀX + DᵀC) + CᵀC = 0
+/// ```
+///
+/// has a stabilising solution `X ≥ 0`. Returns that solution, or why there is none: a proof
+/// of an upper bound of the H∞ norm by a route independent of the level-set method.
+pub fn bounded_real(g: &lti::StateSpace, gamma: f64) -> Result<CareSolution, CareFailure> {
+    let (a, b, c, d) = (g.a(), g.b(), g.c(), g.d());
+    let m = g.ninputs();
+    let r = eye(m) * (gamma * gamma) - d.transpose() * d;
+    let not_above_d = || CareFailure::NotStabilising {
+        abscissa: f64::NAN,
+        residual: f64::INFINITY,
+    };
+    let r_inv = lti::linalg::solve("γ²I − DᵀD", r.as_ref(), eye(m).as_ref()).map_err(|_| not_above_d())?;
+    if lti::linalg::symmetric_eigenvalues(r.as_ref())
+        .map_err(|_| not_above_d())?
+        .first()
+        .is_some_and(|&e| e <= 0.0)
+    {
+        return Err(not_above_d());
     }
-    d
+    let a_r = a + b * &r_inv * d.transpose() * c;
+    let r_r = symmetric_part((b * &r_inv * b.transpose()).as_ref());
+    let q_r = symmetric_part((c.transpose() * (eye(g.noutputs()) + d * &r_inv * d.transpose()) * c).as_ref());
+    care(a_r.as_ref(), r_r.as_ref(), q_r.as_ref())
 }

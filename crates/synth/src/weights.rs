@@ -174,14 +174,11 @@ impl ScalarWeight {
             let ss = section
                 .to_state_space()
                 .map_err(|e| error(WeightErrorKind::Rational(e)))?;
-            let poles = ss
-                .poles()
-                .map_err(|e| error(WeightErrorKind::Realization(e)))?;
+            let poles = ss.poles().map_err(|e| error(WeightErrorKind::Realization(e)))?;
             if let Some(p) = poles.iter().find(|p| p.re >= 0.0 || p.re.is_nan()) {
                 return Err(error(WeightErrorKind::Unstable { re: p.re, im: p.im }));
             }
-            realization =
-                series(&realization, &ss).map_err(|e| error(WeightErrorKind::Realization(e)))?;
+            realization = series(&realization, &ss).map_err(|e| error(WeightErrorKind::Realization(e)))?;
         }
         Ok(ScalarTransfer {
             sections,
@@ -190,10 +187,9 @@ impl ScalarWeight {
     }
 
     fn sections(&self) -> Result<Vec<Rational>, WeightErrorKind> {
-        let rational =
-            |gain, num, den| Rational::new(gain, num, den).map_err(WeightErrorKind::Rational);
+        let rational = |gain, num, den| Rational::new(gain, num, den).map_err(WeightErrorKind::Rational);
         match *self {
-            Self::Gain(gain) => Ok(vec![rational(gain, vec![1.0], vec![1.0])?]),
+            Self::Gain(gain) => Ok(vec![Rational::constant(gain).map_err(WeightErrorKind::Rational)?]),
             Self::FirstOrder { gain, zero, pole } => {
                 Ok(vec![rational(gain, vec![1.0, zero], vec![1.0, pole])?])
             }
@@ -213,19 +209,10 @@ impl ScalarWeight {
                 positive("omega_bc", omega_bc)?;
                 positive("eps1", eps1)?;
                 let root = |x: f64| x.powf(1.0 / f64::from(k));
-                let section = rational(
-                    1.0,
-                    vec![1.0, omega_bc / root(m_u)],
-                    vec![root(eps1), omega_bc],
-                )?;
+                let section = rational(1.0, vec![1.0, omega_bc / root(m_u)], vec![root(eps1), omega_bc])?;
                 Ok(vec![section; k as usize])
             }
-            Self::PerformanceStandard {
-                m_s,
-                omega_b,
-                eps,
-                k,
-            } => {
+            Self::PerformanceStandard { m_s, omega_b, eps, k } => {
                 check_order(k)?;
                 positive("m_s", m_s)?;
                 positive("omega_b", omega_b)?;

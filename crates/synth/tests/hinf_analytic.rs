@@ -17,7 +17,9 @@ fn example_plant() -> StateSpace {
 fn example_design_is_certified() {
     let d = synthesize(&example_plant(), 1, 1, &HinfOptions::default()).unwrap();
     println!("{:#?}", d.certificate);
-    for s in &d.steps { println!("{:.12} {:?}", s.gamma, s.infeasible); }
+    for s in &d.steps {
+        println!("{:.12} {:?}", s.gamma, s.infeasible);
+    }
     assert!(d.certificate.closed_loop_abscissa < 0.0);
     assert!(d.certificate.norm_over_gamma <= 1.0 + 1e-6);
 }

@@ -93,17 +93,25 @@ fn gain(m: Matrix) -> StateSpace {
 
 /// `k×total` selector picking inputs `from..from + k`.
 fn select(total: usize, from: usize, k: usize) -> StateSpace {
-    gain(Matrix::from_fn(k, total, |i, j| {
-        if j == from + i { 1.0 } else { 0.0 }
-    }))
+    gain(Matrix::from_fn(
+        k,
+        total,
+        |i, j| {
+            if j == from + i { 1.0 } else { 0.0 }
+        },
+    ))
 }
 
 /// The same input fed to `g1` and `g2`, outputs stacked `[y1; y2]`.
 fn stack(g1: &StateSpace, g2: &StateSpace) -> StateSpace {
     let m = g1.ninputs();
-    let copy = gain(Matrix::from_fn(2 * m, m, |i, j| {
-        if i % m == j { 1.0 } else { 0.0 }
-    }));
+    let copy = gain(Matrix::from_fn(
+        2 * m,
+        m,
+        |i, j| {
+            if i % m == j { 1.0 } else { 0.0 }
+        },
+    ));
     series(&copy, &append(g1, g2).unwrap()).unwrap()
 }
 
@@ -114,11 +122,7 @@ fn stack(g1: &StateSpace, g2: &StateSpace) -> StateSpace {
 fn block_diagram(weights: &HinfWeights) -> StateSpace {
     let w = weights.check(N).unwrap();
     let nin = 4 * N;
-    let (sel_d, sel_n, sel_u) = (
-        select(nin, 0, N),
-        select(nin, N, 2 * N),
-        select(nin, 3 * N, N),
-    );
+    let (sel_d, sel_n, sel_u) = (select(nin, 0, N), select(nin, N, 2 * N), select(nin, 3 * N, N));
     // G from (18), written out here: A = [0 I; −K_P −K_D], B = [0; I], C = I.
     let a = Matrix::from_fn(2 * N, 2 * N, |i, j| {
         if i < N {
@@ -132,13 +136,7 @@ fn block_diagram(weights: &HinfWeights) -> StateSpace {
         }
     });
     let b = Matrix::from_fn(2 * N, N, |i, j| if i == j + N { 1.0 } else { 0.0 });
-    let g = StateSpace::new(
-        a,
-        b,
-        Matrix::identity(2 * N, 2 * N),
-        Matrix::zeros(2 * N, N),
-    )
-    .unwrap();
+    let g = StateSpace::new(a, b, Matrix::identity(2 * N, 2 * N), Matrix::zeros(2 * N, N)).unwrap();
     let disturbance = series(&sel_d, w.w_d.realization()).unwrap();
     let plant_input = parallel(&disturbance, &sel_u).unwrap();
     let error = series(&plant_input, &g).unwrap();
@@ -192,14 +190,8 @@ fn error_dynamics_are_18_with_state_e_then_e_dot() {
         [0.0, -KP[1], 0.0, -KD[1]],
     ];
     let expected_b = [[0.0, 0.0], [0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
-    assert_eq!(
-        StateSpace::rows(g.a()),
-        expected_a.map(|r| r.to_vec()).to_vec()
-    );
-    assert_eq!(
-        StateSpace::rows(g.b()),
-        expected_b.map(|r| r.to_vec()).to_vec()
-    );
+    assert_eq!(StateSpace::rows(g.a()), expected_a.map(|r| r.to_vec()).to_vec());
+    assert_eq!(StateSpace::rows(g.b()), expected_b.map(|r| r.to_vec()).to_vec());
     assert_eq!(g.c(), &Matrix::identity(4, 4));
     assert_eq!(g.d(), &Matrix::zeros(4, 2));
 }
@@ -235,8 +227,7 @@ fn control_enters_with_the_plus_sign_of_13() {
         w_d: unit(2),
         w_n: unit(4),
     };
-    let GeneralizedPlant { plant, .. } =
-        generalized_plant(&KP, &KD, &weights.check(N).unwrap()).unwrap();
+    let GeneralizedPlant { plant, .. } = generalized_plant(&KP, &KD, &weights.check(N).unwrap()).unwrap();
     for omega in FREQUENCIES {
         let s = c64::new(0.0, omega);
         let expected = c64::new(1.0, 0.0) / (s * s + s * KD[0] + KP[0]);
@@ -320,8 +311,7 @@ fn spec_from_ron_designs_the_papers_plant() {
     let d = spec.design(&plant).unwrap();
     assert!(!d.mbpd.model_coriolis);
     assert_eq!(d.generalized.plant.nstates(), 14);
-    let reference =
-        generalized_plant(&d.mbpd.kp, &d.mbpd.kd, &paper_weights().check(N).unwrap()).unwrap();
+    let reference = generalized_plant(&d.mbpd.kp, &d.mbpd.kd, &paper_weights().check(N).unwrap()).unwrap();
     assert_eq!(d.generalized, reference);
     let misspelt = text.replace("w_d:", "w_dist:");
     let err = ron::from_str::<MbPdHinfSpec>(&misspelt).unwrap_err();

@@ -11,10 +11,8 @@ fn plant_file() -> PathBuf {
 }
 
 fn paper_spec() -> MbPdSpec {
-    ron::from_str(
-        r#"(physical: "plant.ron", bandwidth_ratio: 2.0, zeta: 1.0, model_coriolis: true)"#,
-    )
-    .unwrap()
+    ron::from_str(r#"(physical: "plant.ron", bandwidth_ratio: 2.0, zeta: 1.0, model_coriolis: true)"#)
+        .unwrap()
 }
 
 /// Table II and the slosh data, typed in from the paper.
@@ -117,10 +115,7 @@ fn bandwidth_ratio_is_settable_and_below_two_is_an_error_citing_9() {
     }
     spec.bandwidth_ratio = 2.0;
     spec.zeta = 0.0;
-    assert!(matches!(
-        spec.design(&plant),
-        Err(MbPdError::Damping { .. })
-    ));
+    assert!(matches!(spec.design(&plant), Err(MbPdError::Damping { .. })));
 }
 
 #[test]

@@ -70,9 +70,7 @@ fn paper_weights_46_47_match_their_transfer_functions() {
             den: vec![0.5, 1.0],
         },
     );
-    assert_matches(&w_e, "W_e", &|s| {
-        (s * 0.0001 + 1.0) * 1000.0 / (s * 0.5 + 1.0)
-    });
+    assert_matches(&w_e, "W_e", &|s| (s * 0.0001 + 1.0) * 1000.0 / (s * 0.5 + 1.0));
     // (47): W_d = 1000 I2, W_n = 1000 (s+10)/(s+100) I4.
     assert_matches(&repeat(2, ScalarWeight::Gain(1000.0)), "W_d", &|_| {
         c64::new(1000.0, 0.0)
@@ -123,8 +121,7 @@ fn standard_form_19_matches_for_several_orders() {
             },
         );
         let expected = move |s: c64| {
-            let section =
-                (s + omega_bc / m_u.powf(1.0 / kf)) / (s * eps1.powf(1.0 / kf) + omega_bc);
+            let section = (s + omega_bc / m_u.powf(1.0 / kf)) / (s * eps1.powf(1.0 / kf) + omega_bc);
             section.powi(k as i32)
         };
         assert_matches(&block, "W_u", &expected);
@@ -135,10 +132,7 @@ fn standard_form_19_matches_for_several_orders() {
             assert!((g - 1.0 / m_u).abs() < 1e-14 * (1.0 / m_u));
         }
         for g in w.high_frequency_gains() {
-            assert!(
-                (g - 1.0 / eps1).abs() < 1e-11 * (1.0 / eps1),
-                "k = {k}: {g}"
-            );
+            assert!((g - 1.0 / eps1).abs() < 1e-11 * (1.0 / eps1), "k = {k}: {g}");
         }
     }
 }
@@ -148,15 +142,7 @@ fn standard_form_20_matches_for_several_orders() {
     let (m_s, omega_b, eps) = (1.5_f64, 0.05_f64, 1e-4_f64);
     for k in 1..=4u32 {
         let kf = f64::from(k);
-        let block = repeat(
-            4,
-            ScalarWeight::PerformanceStandard {
-                m_s,
-                omega_b,
-                eps,
-                k,
-            },
-        );
+        let block = repeat(4, ScalarWeight::PerformanceStandard { m_s, omega_b, eps, k });
         let expected = move |s: c64| {
             let section = (s / m_s.powf(1.0 / kf) + omega_b) / (s + omega_b * eps.powf(1.0 / kf));
             section.powi(k as i32)
@@ -197,17 +183,12 @@ fn general_rational_and_mixed_diagonal_blocks() {
     for omega in FREQUENCIES {
         let g = w.realization().freq_response(omega).unwrap();
         for (i, f) in expected.iter().enumerate() {
-            assert!(
-                rel(g[(i, i)], f(jw(omega))) < 1e-12,
-                "entry {i} at ω = {omega}"
-            );
+            assert!(rel(g[(i, i)], f(jw(omega))) < 1e-12, "entry {i} at ω = {omega}");
         }
     }
     // Gains: |W(0)|, |W(jω)| and lim |W| for each entry, from the formulas above.
     let dc = w.dc_gains();
-    assert!(
-        (dc[0] - 15.0).abs() < 1e-13 && (dc[1] - 0.5).abs() < 1e-15 && (dc[2] - 0.5).abs() < 1e-15
-    );
+    assert!((dc[0] - 15.0).abs() < 1e-13 && (dc[1] - 0.5).abs() < 1e-15 && (dc[2] - 0.5).abs() < 1e-15);
     let at = w.gains_at(2.0);
     for (i, f) in expected.iter().enumerate() {
         assert!((at[i] - f(jw(2.0)).norm()).abs() < 1e-13 * f(jw(2.0)).norm());
@@ -324,6 +305,21 @@ fn order_below_one_is_an_error_naming_the_weight() {
 
 #[test]
 fn other_invalid_weights() {
+    let k_large = repeat(
+        1,
+        ScalarWeight::ControlStandard {
+            m_u: 2.0,
+            omega_bc: 1.0,
+            eps1: 0.1,
+            k: 33,
+        },
+    );
+    assert_eq!(kind(&k_large, "W_u"), WeightErrorKind::OrderTooLarge { k: 33 });
+    let huge = repeat(1 << 40, ScalarWeight::Gain(1.0));
+    assert_eq!(
+        kind(&huge, "W_d"),
+        WeightErrorKind::BlockTooLarge { size: 1 << 40 }
+    );
     let eps1_zero = repeat(
         2,
         ScalarWeight::ControlStandard {
@@ -397,10 +393,9 @@ fn weights_parse_from_ron_and_reject_unknown_fields() {
             }
         )
     );
-    let list: WeightBlock = ron::from_str(
-        "Diagonal([Gain(1.0), PerformanceStandard(m_s: 2.0, omega_b: 0.05, eps: 1e-3, k: 2)])",
-    )
-    .unwrap();
+    let list: WeightBlock =
+        ron::from_str("Diagonal([Gain(1.0), PerformanceStandard(m_s: 2.0, omega_b: 0.05, eps: 1e-3, k: 2)])")
+            .unwrap();
     assert_eq!(list.size(), 2);
     let misspelt = ron::from_str::<WeightBlock>(
         "Repeat(size: 2, weight: FirstOrder(gain: 1.0, zeros: 5.0, pole: 50.0))",

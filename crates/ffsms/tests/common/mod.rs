@@ -72,6 +72,7 @@ impl<const N: usize> Neg for Dual<N> {
 }
 impl<const N: usize> Mul for Dual<N> {
     type Output = Self;
+    #[expect(clippy::suspicious_arithmetic_impl, reason = "the product rule")]
     fn mul(self, o: Self) -> Self {
         Self {
             v: self.v * o.v,
@@ -94,10 +95,6 @@ pub type P<const N: usize> = [Dual<N>; 2];
 
 pub fn padd<const N: usize>(a: P<N>, b: P<N>) -> P<N> {
     [a[0] + b[0], a[1] + b[1]]
-}
-
-pub fn pscale<const N: usize>(k: f64, a: P<N>) -> P<N> {
-    [k * a[0], k * a[1]]
 }
 
 /// k e(φ) = k (cos φ, sin φ).
@@ -191,10 +188,7 @@ pub fn energy_and_momentum(p: &Parameters, state: &[f64; 14]) -> (f64, f64) {
     let mut momentum = 0.0;
     let point_mass = |m: f64, r: P<1>| {
         let (vx, vy) = (r[0].d[0], r[1].d[0]);
-        (
-            0.5 * m * (vx * vx + vy * vy),
-            m * (r[0].v * vy - r[1].v * vx),
-        )
+        (0.5 * m * (vx * vx + vy * vy), m * (r[0].v * vy - r[1].v * vx))
     };
     for i in 0..3 {
         let (e, h) = point_mass(masses[i], pts[i]);
@@ -225,7 +219,7 @@ pub fn energy_and_momentum(p: &Parameters, state: &[f64; 14]) -> (f64, f64) {
             ];
             point_mass(sigma, padd([x0, y0], rotate(th, local)))
         };
-        let n = 400;
+        let n = 2000;
         energy += simpson(0.0, pa.length, n, |x| field(x).0);
         momentum += simpson(0.0, pa.length, n, |x| field(x).1);
         energy += 0.5 * ei * eta.v * eta.v * simpson(0.0, pa.length, n, |x| phi2(x).powi(2));

@@ -106,12 +106,28 @@ fn hautus_deficient(a: MatRef<'_, f64>, bc: MatRef<'_, f64>, lambda: c64, observ
     let k = if observe { bc.nrows() } else { bc.ncols() };
     let entry = |i: usize, j: usize| -> c64 {
         let v = a[(i, j)];
-        if i == j { c64::new(v, 0.0) - lambda } else { c64::new(v, 0.0) }
+        if i == j {
+            c64::new(v, 0.0) - lambda
+        } else {
+            c64::new(v, 0.0)
+        }
     };
     let m: Mat<c64> = if observe {
-        Mat::from_fn(n + k, n, |i, j| if i < n { entry(i, j) } else { c64::new(bc[(i - n, j)], 0.0) })
+        Mat::from_fn(n + k, n, |i, j| {
+            if i < n {
+                entry(i, j)
+            } else {
+                c64::new(bc[(i - n, j)], 0.0)
+            }
+        })
     } else {
-        Mat::from_fn(n, n + k, |i, j| if j < n { entry(i, j) } else { c64::new(bc[(i, j - n)], 0.0) })
+        Mat::from_fn(n, n + k, |i, j| {
+            if j < n {
+                entry(i, j)
+            } else {
+                c64::new(bc[(i, j - n)], 0.0)
+            }
+        })
     };
     let Ok(sv) = m.singular_values() else { return true };
     let smin = sv.get(n - 1).copied().unwrap_or(0.0);

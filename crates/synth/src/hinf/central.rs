@@ -37,16 +37,27 @@ pub fn central_controller(p: &Partition, pair: &RiccatiPair) -> Result<StateSpac
     let d1112 = d.submatrix(0, c1, r1, nmeas);
     let d1121 = d.submatrix(r1, 0, ncon, c1);
     let d1122 = d.submatrix(r1, c1, ncon, nmeas);
-    let numerical = |what: &str| HinfError::Numerical { what: format!("central controller: {what}") };
+    let numerical = |what: &str| HinfError::Numerical {
+        what: format!("central controller: {what}"),
+    };
 
-    let inv_rows = solve("γ²I − D1111 D1111ᵀ", (eye(r1) * g2 - d1111 * d1111.transpose()).as_ref(), eye(r1).as_ref())
-        .map_err(|_| numerical("γ²I − D1111 D1111ᵀ is singular"))?;
-    let inv_cols = solve("γ²I − D1111ᵀ D1111", (eye(c1) * g2 - d1111.transpose() * d1111).as_ref(), eye(c1).as_ref())
-        .map_err(|_| numerical("γ²I − D1111ᵀ D1111 is singular"))?;
+    let inv_rows = solve(
+        "γ²I − D1111 D1111ᵀ",
+        (eye(r1) * g2 - d1111 * d1111.transpose()).as_ref(),
+        eye(r1).as_ref(),
+    )
+    .map_err(|_| numerical("γ²I − D1111 D1111ᵀ is singular"))?;
+    let inv_cols = solve(
+        "γ²I − D1111ᵀ D1111",
+        (eye(c1) * g2 - d1111.transpose() * d1111).as_ref(),
+        eye(c1).as_ref(),
+    )
+    .map_err(|_| numerical("γ²I − D1111ᵀ D1111 is singular"))?;
     let d_hat11 = -(d1121 * d1111.transpose() * &inv_rows * d1112) - d1122;
     let m12 = eye(ncon) - d1121 * &inv_cols * d1121.transpose();
     let m21 = eye(nmeas) - d1112.transpose() * &inv_rows * d1112;
-    let d_hat12 = cholesky_lower(&m12).ok_or_else(|| numerical("I − D1121(γ²I − D1111ᵀD1111)⁻¹D1121ᵀ is not positive definite"))?;
+    let d_hat12 = cholesky_lower(&m12)
+        .ok_or_else(|| numerical("I − D1121(γ²I − D1111ᵀD1111)⁻¹D1121ᵀ is not positive definite"))?;
     let d_hat21 = cholesky_lower(&m21)
         .ok_or_else(|| numerical("I − D1112ᵀ(γ²I − D1111D1111ᵀ)⁻¹D1112 is not positive definite"))?
         .transpose()
@@ -60,9 +71,12 @@ pub fn central_controller(p: &Partition, pair: &RiccatiPair) -> Result<StateSpac
     let l2 = l.submatrix(0, nz, n, nmeas);
 
     let i_yx = eye(n) - &pair.y.x * &pair.x.x * (1.0 / g2);
-    let z = solve("γ⁻² Y∞ X∞", i_yx.as_ref(), eye(n).as_ref()).map_err(|_| numerical("I − γ⁻² Y∞X∞ is singular"))?;
-    let d_hat12_inv = solve("D̂12", d_hat12.as_ref(), eye(ncon).as_ref()).map_err(|_| numerical("D̂12 is singular"))?;
-    let d_hat21_inv = solve("D̂21", d_hat21.as_ref(), eye(nmeas).as_ref()).map_err(|_| numerical("D̂21 is singular"))?;
+    let z = solve("γ⁻² Y∞ X∞", i_yx.as_ref(), eye(n).as_ref())
+        .map_err(|_| numerical("I − γ⁻² Y∞X∞ is singular"))?;
+    let d_hat12_inv =
+        solve("D̂12", d_hat12.as_ref(), eye(ncon).as_ref()).map_err(|_| numerical("D̂12 is singular"))?;
+    let d_hat21_inv =
+        solve("D̂21", d_hat21.as_ref(), eye(nmeas).as_ref()).map_err(|_| numerical("D̂21 is singular"))?;
 
     let b_hat2 = &z * (&p.b2 + l12) * &d_hat12;
     let c_hat2 = -(&d_hat21 * (&p.c2 + f12));
@@ -83,8 +97,12 @@ pub fn to_user_coordinates(k: &StateSpace, normalized: &Normalized) -> Result<St
     let ncon = k.noutputs();
     let nmeas = k.ninputs();
     let (a, b, c, d) = (k.a(), k.b(), k.c(), k.d());
-    let delta = solve("I + D_K D22", (eye(ncon) + d * d22).as_ref(), eye(ncon).as_ref()).map_err(|_| HinfError::IllPosed {
-        detail: "I + D_K D22 is singular: the loop with the plant's direct feedthrough D22 is not well posed".into(),
+    let delta = solve("I + D_K D22", (eye(ncon) + d * d22).as_ref(), eye(ncon).as_ref()).map_err(|_| {
+        HinfError::IllPosed {
+            detail:
+                "I + D_K D22 is singular: the loop with the plant's direct feedthrough D22 is not well posed"
+                    .into(),
+        }
     })?;
     let a_s = a - b * d22 * &delta * c;
     let b_s = b * (eye(nmeas) - d22 * &delta * d);
@@ -92,8 +110,9 @@ pub fn to_user_coordinates(k: &StateSpace, normalized: &Normalized) -> Result<St
     let d_s = &delta * d;
     let y_map = &normalized.y_map;
     let u_map = &normalized.u_map;
-    StateSpace::new(a_s, b_s * y_map, u_map * c_s, u_map * d_s * y_map)
-        .map_err(|e| HinfError::Numerical { what: format!("controller back-transformation: {e}") })
+    StateSpace::new(a_s, b_s * y_map, u_map * c_s, u_map * d_s * y_map).map_err(|e| HinfError::Numerical {
+        what: format!("controller back-transformation: {e}"),
+    })
 }
 
 /// Lower Cholesky factor of a symmetric positive definite matrix.

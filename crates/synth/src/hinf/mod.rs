@@ -11,8 +11,11 @@
 //! `max_raises` times.
 //!
 //! The certificate is computed on the user's plant (with its `D22`) by routes independent
-//! of the Riccati test: the closed-loop poles of `P ⋆ K` and `‖P ⋆ K‖∞` by the level-set
-//! method of [`lti::hinf_norm`]. A controller whose certificate fails is never returned.
+//! of the synthesis Riccati equations: the closed-loop poles of `P ⋆ K`; `‖P ⋆ K‖∞` by the
+//! level-set method of [`lti::hinf_norm`] (an attained value, so a lower bound, at most
+//! `γ (1 + 1e-6)`); and the bounded-real lemma at `γ (1 + 1e-6)`
+//! ([`crate::riccati::bounded_real`]), whose stabilising solution proves the upper bound.
+//! A controller whose certificate fails is never returned.
 
 mod assumptions;
 mod central;
@@ -46,7 +49,13 @@ pub struct HinfOptions {
 
 impl Default for HinfOptions {
     fn default() -> Self {
-        Self { gamma_rel_tol: 1e-6, gamma_range: None, gamma_backoff: 0.01, max_raises: 8, norm_rel_tol: 1e-9 }
+        Self {
+            gamma_rel_tol: 1e-6,
+            gamma_range: None,
+            gamma_backoff: 0.01,
+            max_raises: 8,
+            norm_rel_tol: 1e-9,
+        }
     }
 }
 
@@ -69,8 +78,14 @@ pub struct Certificate {
     pub closed_loop_hinf_norm_upper: f64,
     /// Frequency (rad/s) of the closed-loop peak (`inf` for the high-frequency limit).
     pub peak_frequency: f64,
-    /// `closed_loop_hinf_norm_upper / gamma` (must be at most `1 + 1e-6`).
+    /// `closed_loop_hinf_norm / gamma` (must be at most `1 + 1e-6`).
     pub norm_over_gamma: f64,
+    /// Relative residual of the bounded-real Riccati equation of `P ⋆ K` at `γ (1 + 1e-6)`,
+    /// whose stabilising solution proves `‖P ⋆ K‖∞ < γ (1 + 1e-6)` independently of the
+    /// level-set computation.
+    pub bounded_real_residual: f64,
+    /// Spectral abscissa of the bounded-real closed-loop matrix (negative).
+    pub bounded_real_abscissa: f64,
     /// Relative residual of the X∞ Riccati equation at γ.
     pub x_residual: f64,
     /// Relative residual of the Y∞ Riccati equation at γ.
@@ -98,6 +113,8 @@ pub struct GammaStep {
     pub gamma: f64,
     /// `None` when feasible, otherwise why not.
     pub infeasible: Option<Infeasible>,
+    /// For the delivery steps: why the controller at this γ was rejected, if it was.
+    pub rejected: Option<String>,
 }
 
 /// A certified H∞ controller.
@@ -133,7 +150,9 @@ pub enum HinfError {
         detail: String,
     },
     /// No γ in the allowed range is achievable.
-    #[error("no γ up to {gamma_max:.6e} is achievable: at γ = {gamma_max:.6e}, {reason}; widen gamma_range or check the weights")]
+    #[error(
+        "no γ up to {gamma_max:.6e} is achievable: at γ = {gamma_max:.6e}, {reason}; widen gamma_range or check the weights"
+    )]
     Infeasible {
         /// Largest γ tried.
         gamma_max: f64,
@@ -159,7 +178,9 @@ pub enum HinfError {
         why: &'static str,
     },
     /// No controller passed its certificate.
-    #[error("no controller passed its certificate (γ_opt = {gamma_opt:.6e}; last try at γ = {gamma:.6e}: {reason})")]
+    #[error(
+        "no controller passed its certificate (γ_opt = {gamma_opt:.6e}; last try at γ = {gamma:.6e}: {reason})"
+    )]
     Certificate {
         /// γ_opt.
         gamma_opt: f64,
@@ -184,9 +205,17 @@ pub enum HinfError {
 
 /// Synthesises a certified H∞ controller for `P` with `nmeas` measurements and `ncon`
 /// controls (the last ones), like `hinfsyn(P, nmeas, ncon)`.
-pub fn synthesize(plant: &StateSpace, nmeas: usize, ncon: usize, options: &HinfOptions) -> Result<HinfDesign, HinfError> {
+pub fn synthesize(
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    options: &HinfOptions,
+) -> Result<HinfDesign, HinfError> {
+    lti::linalg::use_sequential_linear_algebra();
     validate(options)?;
-    let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition { detail: e.to_string() })?;
+    let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
+        detail: e.to_string(),
+    })?;
     assumptions::check_a1(&partition)?;
     let normalized = normalize::normalize(&partition)?;
     assumptions::check_a3_a4(&normalized.plant)?;
@@ -195,7 +224,11 @@ pub fn synthesize(plant: &StateSpace, nmeas: usize, ncon: usize, options: &HinfO
     let mut steps = Vec::new();
     let test = |gamma: f64, steps: &mut Vec<GammaStep>| -> Result<RiccatiPair, Infeasible> {
         let r = riccati_pair(np, gamma);
-        steps.push(GammaStep { gamma, infeasible: r.as_ref().err().cloned() });
+        steps.push(GammaStep {
+            gamma,
+            infeasible: r.as_ref().err().cloned(),
+            rejected: None,
+        });
         r
     };
     let bound = riccati_pair::d11_bound(np);
@@ -220,20 +253,34 @@ pub fn synthesize(plant: &StateSpace, nmeas: usize, ncon: usize, options: &HinfO
                 continue;
             }
         };
-        let candidate = central::central_controller(np, &pair).and_then(|k| central::to_user_coordinates(&k, &normalized));
-        let controller = match candidate {
-            Ok(k) => k,
-            Err(e) => {
-                last = e.to_string();
-                continue;
+        let candidate = central::central_controller(np, &pair)
+            .and_then(|k| central::to_user_coordinates(&k, &normalized));
+        let checked = candidate
+            .map_err(|e| e.to_string())
+            .and_then(|k| certify(plant, nmeas, ncon, &k, &pair, gamma_opt, options).map(|c| (k, c)));
+        match checked {
+            Ok((controller, certificate)) => {
+                return Ok(HinfDesign {
+                    controller,
+                    gamma,
+                    gamma_opt,
+                    steps,
+                    certificate,
+                });
             }
-        };
-        match certify(plant, nmeas, ncon, &controller, &pair, gamma_opt, options) {
-            Ok(certificate) => return Ok(HinfDesign { controller, gamma, gamma_opt, steps, certificate }),
-            Err(reason) => last = reason,
+            Err(reason) => {
+                if let Some(step) = steps.last_mut() {
+                    step.rejected = Some(reason.clone());
+                }
+                last = reason;
+            }
         }
     }
-    Err(HinfError::Certificate { gamma_opt, gamma, reason: last })
+    Err(HinfError::Certificate {
+        gamma_opt,
+        gamma,
+        reason: last,
+    })
 }
 
 fn validate(o: &HinfOptions) -> Result<(), HinfError> {
@@ -241,14 +288,22 @@ fn validate(o: &HinfOptions) -> Result<(), HinfError> {
         if value.is_finite() && value > 0.0 && value < max {
             Ok(())
         } else {
-            Err(HinfError::BadOption { name, value, why: "must be positive, finite and small" })
+            Err(HinfError::BadOption {
+                name,
+                value,
+                why: "must be positive, finite and small",
+            })
         }
     };
     positive("gamma_rel_tol", o.gamma_rel_tol, 1.0)?;
     positive("gamma_backoff", o.gamma_backoff, 10.0)?;
     positive("norm_rel_tol", o.norm_rel_tol, 1e-3)?;
     if o.gamma_rel_tol < 1e-14 {
-        return Err(HinfError::BadOption { name: "gamma_rel_tol", value: o.gamma_rel_tol, why: "is below double precision (use at least 1e-14)" });
+        return Err(HinfError::BadOption {
+            name: "gamma_rel_tol",
+            value: o.gamma_rel_tol,
+            why: "is below double precision (use at least 1e-14)",
+        });
     }
     if let Some((lo, hi)) = o.gamma_range
         && !(lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < hi)
@@ -267,7 +322,10 @@ fn bracket(
     let floor = bound * (1.0 + 1e-9);
     if let Some((lo, hi)) = options.gamma_range {
         if let Err(e) = test(hi) {
-            return Err(HinfError::Infeasible { gamma_max: hi, reason: e.to_string() });
+            return Err(HinfError::Infeasible {
+                gamma_max: hi,
+                reason: e.to_string(),
+            });
         }
         let lo = lo.max(floor);
         if lo >= hi {
@@ -302,7 +360,10 @@ fn bracket(
         match test(gamma) {
             Ok(_) => return Ok((lo, gamma)),
             Err(e) if gamma >= limit => {
-                return Err(HinfError::Infeasible { gamma_max: gamma, reason: e.to_string() });
+                return Err(HinfError::Infeasible {
+                    gamma_max: gamma,
+                    reason: e.to_string(),
+                });
             }
             Err(_) => {}
         }
@@ -323,14 +384,29 @@ fn certify(
     let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
     let abscissa = closed.spectral_abscissa().map_err(|e| e.to_string())?;
     if !(abscissa < 0.0) {
-        return Err(format!("closed loop is not stable (spectral abscissa {abscissa:.3e})"));
+        return Err(format!(
+            "closed loop is not stable (spectral abscissa {abscissa:.3e})"
+        ));
     }
-    let norm = hinf_norm(&closed, HinfNormOptions { rel_tol: options.norm_rel_tol, ..Default::default() })
-        .map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
-    let ratio = norm.upper / gamma;
+    let norm = hinf_norm(
+        &closed,
+        HinfNormOptions {
+            rel_tol: options.norm_rel_tol,
+            ..Default::default()
+        },
+    )
+    .map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
+    let ratio = norm.value / gamma;
     if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
-        return Err(format!("closed-loop H∞ norm {:.9e} exceeds γ = {gamma:.9e} (ratio {ratio:.9})", norm.upper));
+        return Err(format!(
+            "closed-loop H∞ norm {:.9e} exceeds γ = {gamma:.9e} (ratio {ratio:.9})",
+            norm.value
+        ));
     }
+    // Second route for the upper bound: the bounded-real Riccati equation at γ (1 + slack).
+    let level = gamma * (1.0 + CERTIFICATE_SLACK);
+    let brl = crate::riccati::bounded_real(&closed, level)
+        .map_err(|e| format!("bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:e}) = {level:.9e} does not confirm ‖P ⋆ K‖∞ < {level:.9e}: {e}"))?;
     Ok(Certificate {
         gamma,
         gamma_opt,
@@ -339,6 +415,8 @@ fn certify(
         closed_loop_hinf_norm_upper: norm.upper,
         peak_frequency: norm.peak_frequency,
         norm_over_gamma: ratio,
+        bounded_real_residual: brl.residual,
+        bounded_real_abscissa: brl.closed_loop_abscissa,
         x_residual: pair.x.residual,
         y_residual: pair.y.residual,
         x_condition: pair.x.condition,

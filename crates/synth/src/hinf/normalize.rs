@@ -30,13 +30,17 @@ pub fn normalize(p: &Partition) -> Result<Normalized, HinfError> {
     if nz < ncon {
         return Err(HinfError::Assumption {
             assumption: "A2",
-            detail: format!("D12 is {nz}×{ncon}: there are fewer performance outputs than controls, so it cannot have full column rank"),
+            detail: format!(
+                "D12 is {nz}×{ncon}: there are fewer performance outputs than controls, so it cannot have full column rank"
+            ),
         });
     }
     if nw < nmeas {
         return Err(HinfError::Assumption {
             assumption: "A2",
-            detail: format!("D21 is {nmeas}×{nw}: there are fewer exogenous inputs than measurements, so it cannot have full row rank"),
+            detail: format!(
+                "D21 is {nmeas}×{nw}: there are fewer exogenous inputs than measurements, so it cannot have full row rank"
+            ),
         });
     }
     let (u12, s12, v12) = svd(p.d12.as_ref(), "D12")?;
@@ -46,11 +50,19 @@ pub fn normalize(p: &Partition) -> Result<Normalized, HinfError> {
 
     // z̃ = Θ_z z with Θ_z = [U⊥ᵀ; U₁ᵀ]: the last ncon rows carry D12.
     let theta_z = Matrix::from_fn(nz, nz, |i, j| {
-        if i < nz - ncon { u12[(j, ncon + i)] } else { u12[(j, i - (nz - ncon))] }
+        if i < nz - ncon {
+            u12[(j, ncon + i)]
+        } else {
+            u12[(j, i - (nz - ncon))]
+        }
     });
     // w = Θ_w w̃ with Θ_w = [V⊥ V₁]: the last nmeas columns carry D21.
     let theta_w = Matrix::from_fn(nw, nw, |i, j| {
-        if j < nw - nmeas { v21[(i, nmeas + j)] } else { v21[(i, j - (nw - nmeas))] }
+        if j < nw - nmeas {
+            v21[(i, nmeas + j)]
+        } else {
+            v21[(i, j - (nw - nmeas))]
+        }
     });
     // u = V₁₂ Σ₁₂⁻¹ ũ;  ỹ = Σ₂₁⁻¹ U₂₁ᵀ y.
     let u_map = Matrix::from_fn(ncon, ncon, |i, j| v12[(i, j)] / s12[j]);
@@ -66,7 +78,9 @@ pub fn normalize(p: &Partition) -> Result<Normalized, HinfError> {
         c2: &y_map * &p.c2,
         d11: &theta_z * &p.d11 * &theta_w,
         d12: exact_selector(d12.as_ref(), nz - ncon),
-        d21: exact_selector(d21.as_ref().transpose(), nw - nmeas).transpose().to_owned(),
+        d21: exact_selector(d21.as_ref().transpose(), nw - nmeas)
+            .transpose()
+            .to_owned(),
         d22: &y_map * &p.d22 * &u_map,
     };
     Ok(Normalized { plant, u_map, y_map })
@@ -74,13 +88,17 @@ pub fn normalize(p: &Partition) -> Result<Normalized, HinfError> {
 
 /// `[0; I]` with `zeros` zero rows, replacing a matrix equal to it up to rounding.
 fn exact_selector(m: MatRef<'_, f64>, zeros: usize) -> Matrix {
-    Matrix::from_fn(m.nrows(), m.ncols(), |i, j| if i >= zeros && i - zeros == j { 1.0 } else { 0.0 })
+    Matrix::from_fn(m.nrows(), m.ncols(), |i, j| {
+        if i >= zeros && i - zeros == j { 1.0 } else { 0.0 }
+    })
 }
 
 type Svd = (Matrix, Vec<f64>, Matrix);
 
 fn svd(m: MatRef<'_, f64>, name: &'static str) -> Result<Svd, HinfError> {
-    let s = m.svd().map_err(|_| HinfError::Numerical { what: format!("SVD of {name} did not converge") })?;
+    let s = m.svd().map_err(|_| HinfError::Numerical {
+        what: format!("SVD of {name} did not converge"),
+    })?;
     let k = m.nrows().min(m.ncols());
     let sv = (0..k).map(|i| s.S()[i]).collect();
     Ok((s.U().to_owned(), sv, s.V().to_owned()))
@@ -94,7 +112,10 @@ fn check_rank(s: &[f64], name: &'static str, kind: &str) -> Result<(), HinfError
             assumption: "A2",
             detail: format!(
                 "{name} does not have full {kind} rank: singular values {}, smallest/largest = {:.1e} below {RANK_TOL:.1e}; add a control penalty or sensor noise channel",
-                s.iter().map(|v| format!("{v:.3e}")).collect::<Vec<_>>().join(", "),
+                s.iter()
+                    .map(|v| format!("{v:.3e}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 if max > 0.0 { min / max } else { 0.0 }
             ),
         });

@@ -74,8 +74,12 @@ impl std::fmt::Display for Infeasible {
             Self::BelowD11Bound { bound } => write!(f, "γ is not above the D11 bound {bound:.6e}"),
             Self::XRiccati(e) => write!(f, "X∞ Riccati: {e}"),
             Self::YRiccati(e) => write!(f, "Y∞ Riccati: {e}"),
-            Self::XIndefinite { min_eig } => write!(f, "X∞ is not positive semidefinite (min eig {min_eig:.3e})"),
-            Self::YIndefinite { min_eig } => write!(f, "Y∞ is not positive semidefinite (min eig {min_eig:.3e})"),
+            Self::XIndefinite { min_eig } => {
+                write!(f, "X∞ is not positive semidefinite (min eig {min_eig:.3e})")
+            }
+            Self::YIndefinite { min_eig } => {
+                write!(f, "Y∞ is not positive semidefinite (min eig {min_eig:.3e})")
+            }
             Self::Coupling { ratio } => write!(f, "coupling condition fails: ρ(X∞Y∞)/γ² = {ratio:.6}"),
         }
     }
@@ -139,7 +143,16 @@ pub fn riccati_pair(p: &Partition, gamma: f64) -> Result<RiccatiPair, Infeasible
     }
     let f = -(&r_inv * (d1dot.transpose() * &p.c1 + b.transpose() * &x.x));
     let l = -((&p.b1 * ddot1.transpose() + &y.x * c.transpose()) * &rt_inv);
-    Ok(RiccatiPair { gamma, x, y, x_min_eig, y_min_eig, rho_xy, f, l })
+    Ok(RiccatiPair {
+        gamma,
+        x,
+        y,
+        x_min_eig,
+        y_min_eig,
+        rho_xy,
+        f,
+        l,
+    })
 }
 
 /// `diag(I_k, 0)` of size `n`.
@@ -152,14 +165,21 @@ fn sym(m: Matrix) -> Matrix {
 }
 
 fn min_eig(m: MatRef<'_, f64>) -> f64 {
-    symmetric_eigenvalues(m).ok().and_then(|e| e.first().copied()).unwrap_or(f64::NEG_INFINITY)
+    symmetric_eigenvalues(m)
+        .ok()
+        .and_then(|e| e.first().copied())
+        .unwrap_or(f64::NEG_INFINITY)
 }
 
 fn max_abs_eig(m: MatRef<'_, f64>) -> f64 {
-    symmetric_eigenvalues(m).map(|e| e.iter().fold(0.0f64, |a, v| a.max(v.abs()))).unwrap_or(f64::NEG_INFINITY)
+    symmetric_eigenvalues(m)
+        .map(|e| e.iter().fold(0.0f64, |a, v| a.max(v.abs())))
+        .unwrap_or(f64::NEG_INFINITY)
 }
 
 /// `ρ(M)`; for `M = X Y` with `X, Y ≥ 0` the eigenvalues are real and non-negative.
 fn spectral_radius(m: MatRef<'_, f64>) -> f64 {
-    lti::linalg::eigenvalues(m).map(|e| e.iter().map(|l| l.norm()).fold(0.0, f64::max)).unwrap_or(f64::INFINITY)
+    lti::linalg::eigenvalues(m)
+        .map(|e| e.iter().map(|l| l.norm()).fold(0.0, f64::max))
+        .unwrap_or(f64::INFINITY)
 }
