@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use serde_json::{Value, json};
-use synth::controller_file::{ControllerFile, ControllerKind, PartitionedPlant, Realization};
+use synth::controller_file::{ControllerFile, PartitionedPlant, Realization};
 
 /// Export formats of a realization.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -56,15 +56,27 @@ fn to_json(file: &ControllerFile) -> Value {
         "toolchain_version": file.toolchain_version,
         "synthesis_time_s": file.synthesis_time_s,
     });
-    match &file.controller {
-        ControllerKind::Hinf(h) => {
-            v["gamma"] = json!(h.gamma);
-            v["gamma_opt"] = json!(h.gamma_opt);
-            v["iterations"] = json!(h.iterations);
-            v["controller"] = realization_json(&h.controller);
-            v["plant"] = plant_json(&h.plant);
-            v["certificate"] = serde_json::to_value(&h.certificate).unwrap_or(Value::Null);
-        }
+    if let Some(m) = file.controller.mbpd() {
+        let d = &m.design;
+        v["kp"] = json!(d.kp);
+        v["kd"] = json!(d.kd);
+        v["omega_panel"] = json!(d.omega_panel);
+        v["omega_slosh"] = json!(d.omega_slosh);
+        v["omega_res"] = json!(d.omega_res);
+        v["omega_h"] = json!(d.omega_h);
+        v["zeta"] = json!(d.zeta);
+        v["bandwidth_ratio"] = json!(d.bandwidth_ratio);
+        v["model_coriolis"] = json!(d.model_coriolis);
+        v["notes"] = json!(d.notes);
+        v["model"] = serde_json::to_value(&m.model).unwrap_or(Value::Null);
+    }
+    if let Some(h) = file.controller.hinf() {
+        v["gamma"] = json!(h.gamma);
+        v["gamma_opt"] = json!(h.gamma_opt);
+        v["iterations"] = json!(h.iterations);
+        v["controller"] = realization_json(&h.controller);
+        v["plant"] = plant_json(&h.plant);
+        v["certificate"] = serde_json::to_value(&h.certificate).unwrap_or(Value::Null);
     }
     v
 }
@@ -82,8 +94,19 @@ fn print_summary(file: &ControllerFile) {
     println!("kind         {}", file.controller.kind_name());
     println!("design hash  {}", file.design_hash);
     println!("toolchain    {}", file.toolchain_version);
-    match &file.controller {
-        ControllerKind::Hinf(h) => {
+    if let Some(m) = file.controller.mbpd() {
+        let d = &m.design;
+        println!("K_P, K_D     {:?}, {:?}", d.kp, d.kd);
+        println!(
+            "frequencies  omega_panel {:.6e}, omega_slosh {:.6e}, omega_res {:.6e}, omega_h {:.6e} rad/s",
+            d.omega_panel, d.omega_slosh, d.omega_res, d.omega_h
+        );
+        for note in &d.notes {
+            println!("note         {note}");
+        }
+    }
+    if let Some(h) = file.controller.hinf() {
+        {
             let c = &h.certificate;
             println!("gamma        {:.9e}  (gamma_opt {:.9e})", h.gamma, h.gamma_opt);
             println!(
@@ -119,7 +142,13 @@ fn print_summary(file: &ControllerFile) {
 }
 
 fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<()> {
-    let ControllerKind::Hinf(h) = &file.controller;
+    let Some(h) = file.controller.hinf() else {
+        anyhow::bail!(
+            "{}: a {} controller has no state-space realization to export (only H∞ kinds do)",
+            args.file.display(),
+            file.controller.kind_name()
+        );
+    };
     let r = &h.controller;
     let (text, ext) = match format {
         Export::M => (octave_script(&file.name, r), "m"),

@@ -98,17 +98,25 @@ pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, L
     if omega_p.is_finite() {
         consider(omega_p, &mut best)?;
     }
-    if best.value == 0.0 {
-        // G(0) = G(jω_p) = D = 0: take any positive level to start from.
+    // G(0) = G(jω_p) = D = 0: take any positive level to start from, but never report it as
+    // an attained value.
+    let start = (best.value == 0.0).then(|| {
         best.value = f64::MIN_POSITIVE.sqrt();
-    }
+        best.value
+    });
+    let attained = |mut b: HinfNorm| {
+        if Some(b.value) == start {
+            b.value = 0.0;
+        }
+        b
+    };
     for it in 1..=options.max_iterations {
         best.iterations = it;
         let level = (1.0 + 2.0 * options.rel_tol) * best.value;
         let candidates = crossing_frequencies(g, level)?;
         if candidates.is_empty() {
             best.upper = level;
-            return Ok(best);
+            return Ok(attained(best));
         }
         let before = best.value;
         // Evaluate at the candidates, between them and below the first, then refine the best
@@ -127,7 +135,7 @@ pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, L
         if best.value <= before * (1.0 + options.rel_tol) {
             // The candidates did not lead higher: the level is within rounding of the peak.
             best.upper = level;
-            return Ok(best);
+            return Ok(attained(best));
         }
     }
     Err(LtiError::NoConvergence {

@@ -10,6 +10,8 @@ use crate::design::parse_ron;
 use crate::error::SynthError;
 use crate::hinf::Certificate;
 use crate::matrix_rows::MatrixRows;
+use crate::mbpd::MbPdDesign;
+use crate::physical::PlantDescription;
 
 /// Format tag of controller files.
 pub const FORMAT: &str = "ffsms-controller/1";
@@ -37,15 +39,60 @@ pub struct ControllerFile {
 pub enum ControllerKind {
     /// An H∞ controller `u = K y` for a generalized plant.
     Hinf(HinfController),
+    /// The model-based PD law (4)–(5).
+    MbPd(MbPdController),
+    /// The MB-PD law with an H∞ term (12).
+    MbPdHinf(Box<MbPdHinfController>),
 }
 
 impl ControllerKind {
-    /// The kind's name in `inspect --json` (`"hinf"`).
+    /// The kind's name in `inspect --json` (`"hinf"`, `"mbpd"`, `"mbpd_hinf"`).
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::Hinf(_) => "hinf",
+            Self::MbPd(_) => "mbpd",
+            Self::MbPdHinf(_) => "mbpd_hinf",
         }
     }
+
+    /// The H∞ part, for kinds that have one.
+    pub fn hinf(&self) -> Option<&HinfController> {
+        match self {
+            Self::Hinf(h) => Some(h),
+            Self::MbPd(_) => None,
+            Self::MbPdHinf(m) => Some(&m.hinf),
+        }
+    }
+
+    /// The MB-PD gains and frequencies, for kinds that have them.
+    pub fn mbpd(&self) -> Option<&MbPdController> {
+        match self {
+            Self::Hinf(_) => None,
+            Self::MbPd(m) => Some(m),
+            Self::MbPdHinf(m) => Some(&m.mbpd),
+        }
+    }
+}
+
+/// The MB-PD law's data: gains and frequencies from the design rules, and the nominal model
+/// the law evaluates `Ĥ`, `ĉ_h`, `ĝ_h` from (4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MbPdController {
+    /// Gains (6), frequencies (9)–(11) and notes.
+    pub design: MbPdDesign,
+    /// The nominal physical parameters (Tables I–II, slosh, h_cm).
+    pub model: PlantDescription,
+}
+
+/// The MB-PD/H∞ law (12): the MB-PD part and the H∞ controller `u∞ = K y`, `y = E = [e; ė]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MbPdHinfController {
+    /// The MB-PD part (with `model_coriolis: false` when ĉ_h = 0 as in Section IV.2).
+    pub mbpd: MbPdController,
+    /// The H∞ controller with its generalized plant (13)–(18) and certificate.
+    pub hinf: HinfController,
 }
 
 /// A state-space realization in a file.
@@ -112,6 +159,20 @@ impl PartitionedPlant {
     }
 }
 
+/// One γ tested by the iteration, as MATLAB's `hinfsyn` display shows it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GammaTrace {
+    /// The level.
+    pub gamma: f64,
+    /// Whether the Riccati test passed.
+    pub feasible: bool,
+    /// `ρ(X∞Y∞)/γ²` when both Riccati equations were solved.
+    pub coupling: Option<f64>,
+    /// Why it failed, or why the controller designed there was rejected.
+    pub note: Option<String>,
+}
+
 /// An H∞ controller with what it was designed for and its certificate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -122,6 +183,8 @@ pub struct HinfController {
     pub gamma_opt: f64,
     /// Number of γ levels tested.
     pub iterations: usize,
+    /// Every γ tested, in order: what the test found there.
+    pub trace: Vec<GammaTrace>,
     /// The controller `u = K y`.
     pub controller: Realization,
     /// The generalized plant.

@@ -26,6 +26,8 @@ use serde::Deserialize;
 use crate::error::{Position, SynthError};
 use crate::hinf::HinfOptions;
 use crate::matrix_rows::MatrixRows;
+use crate::mbpd::MbPdSpec;
+use crate::mbpd_hinf::MbPdHinfSpec;
 
 /// A design file.
 #[derive(Debug, Clone, Deserialize)]
@@ -45,6 +47,11 @@ pub struct DesignFile {
 pub enum PlantSpec {
     /// A generalized plant given directly (like `hinfsyn(P, nmeas, ncon)`).
     StateSpace(GeneralizedPlant),
+    /// The model-based PD law (4)–(5) with gains from the rules (6), (9)–(11).
+    MbPd(MbPdSpec),
+    /// The MB-PD law plus an H∞ term (12), designed on the generalized plant of (13)–(18)
+    /// with the weights (19)–(20), (46)–(47).
+    MbPdHinf(Box<MbPdHinfSpec>),
 }
 
 /// A generalized plant `P = (A, B, C, D)` with its partition.
@@ -175,14 +182,34 @@ impl Design {
         Ok((ss, g.nmeas, g.ncon))
     }
 
-    /// SHA-256 of the design file's text, as `sha256:<hex>`.
-    pub fn hash(&self) -> String {
+    /// The physical-parameter file this design refers to, if any (resolved relative to the
+    /// design file).
+    pub fn physical_file(&self) -> Option<PathBuf> {
+        let reference = match &self.file.plant {
+            PlantSpec::StateSpace(_) => return None,
+            PlantSpec::MbPd(m) => &m.physical,
+            PlantSpec::MbPdHinf(h) => &h.mbpd.physical,
+        };
+        Some(crate::physical::resolve_reference(&self.path, reference))
+    }
+
+    /// SHA-256 of the design file's text and of the files it refers to, as `sha256:<hex>`.
+    pub fn hash(&self) -> Result<String, SynthError> {
         use sha2::{Digest, Sha256};
-        let digest = Sha256::digest(self.source.as_bytes());
-        format!(
+        let mut hasher = Sha256::new();
+        hasher.update(self.source.as_bytes());
+        if let Some(physical) = self.physical_file() {
+            let bytes = std::fs::read(&physical).map_err(|source| SynthError::Io {
+                path: physical.clone(),
+                source,
+            })?;
+            hasher.update(&bytes);
+        }
+        let digest = hasher.finalize();
+        Ok(format!(
             "sha256:{}",
             digest.iter().map(|b| format!("{b:02x}")).collect::<String>()
-        )
+        ))
     }
 }
 

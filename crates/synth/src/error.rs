@@ -76,6 +76,22 @@ pub enum SynthError {
         /// What is wrong and what to do.
         message: String,
     },
+    /// The MB-PD design rules or the physical data are invalid.
+    #[error("{}: MB-PD design: {source}", path.display())]
+    MbPd {
+        /// The design file.
+        path: PathBuf,
+        /// Why.
+        source: crate::mbpd::MbPdError,
+    },
+    /// The MB-PD/H∞ generalized plant cannot be built (weights, sizes).
+    #[error("{}: MB-PD/H∞ design: {source}", path.display())]
+    MbPdHinf {
+        /// The design file.
+        path: PathBuf,
+        /// Why.
+        source: crate::mbpd_hinf::MbPdHinfError,
+    },
     /// H∞ synthesis failed.
     #[error("{}: H∞ synthesis failed: {source}", path.display())]
     Hinf {

@@ -2,41 +2,98 @@
 
 use std::time::Instant;
 
+use lti::StateSpace;
+
 use crate::controller_file::{
-    ControllerFile, ControllerKind, FORMAT, HinfController, PartitionedPlant, Realization,
+    ControllerFile, ControllerKind, FORMAT, GammaTrace, HinfController, MbPdController, MbPdHinfController,
+    PartitionedPlant, Realization,
 };
 use crate::design::{Design, PlantSpec};
 use crate::error::SynthError;
 use crate::hinf::synthesize;
+use crate::physical::PlantDescription;
 
-/// Synthesises the controller a design asks for. Nothing is written here; the result is
+/// Synthesises the controller a design asks for. Nothing is written here; an H∞ part is
 /// certified (see [`crate::hinf`]).
 pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> {
     let start = Instant::now();
     let controller = match &design.file.plant {
         PlantSpec::StateSpace(g) => {
             let (plant, nmeas, ncon) = design.generalized_plant(g)?;
-            let d =
-                synthesize(&plant, nmeas, ncon, &design.file.hinf).map_err(|source| SynthError::Hinf {
-                    path: design.path.clone(),
-                    source,
-                })?;
-            ControllerKind::Hinf(HinfController {
-                gamma: d.gamma,
-                gamma_opt: d.gamma_opt,
-                iterations: d.steps.len(),
-                controller: Realization::of(&d.controller),
-                plant: PartitionedPlant::of(&plant, nmeas, ncon),
-                certificate: d.certificate,
-            })
+            ControllerKind::Hinf(hinf_part(design, &plant, nmeas, ncon)?)
+        }
+        PlantSpec::MbPd(spec) => {
+            let model = load_physical(design, &spec.physical)?;
+            let gains = spec.design(&model).map_err(|source| SynthError::MbPd {
+                path: design.path.clone(),
+                source,
+            })?;
+            ControllerKind::MbPd(MbPdController { design: gains, model })
+        }
+        PlantSpec::MbPdHinf(spec) => {
+            let model = load_physical(design, &spec.mbpd.physical)?;
+            let built = spec.design(&model).map_err(|source| SynthError::MbPdHinf {
+                path: design.path.clone(),
+                source,
+            })?;
+            let g = &built.generalized;
+            let hinf = hinf_part(design, &g.plant, g.nmeas, g.ncon)?;
+            ControllerKind::MbPdHinf(Box::new(MbPdHinfController {
+                mbpd: MbPdController {
+                    design: built.mbpd,
+                    model,
+                },
+                hinf,
+            }))
         }
     };
     Ok(ControllerFile {
         format: FORMAT.into(),
         name: design.file.name.clone(),
-        design_hash: design.hash(),
+        design_hash: design.hash()?,
         toolchain_version: env!("CARGO_PKG_VERSION").into(),
         synthesis_time_s: start.elapsed().as_secs_f64(),
         controller,
+    })
+}
+
+fn load_physical(design: &Design, reference: &std::path::Path) -> Result<PlantDescription, SynthError> {
+    PlantDescription::load_for_design(&design.path, reference).map_err(|e| SynthError::MbPd {
+        path: design.path.clone(),
+        source: crate::mbpd::MbPdError::Physical(e),
+    })
+}
+
+fn hinf_part(
+    design: &Design,
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+) -> Result<HinfController, SynthError> {
+    let d = synthesize(plant, nmeas, ncon, &design.file.hinf).map_err(|source| SynthError::Hinf {
+        path: design.path.clone(),
+        source,
+    })?;
+    Ok(HinfController {
+        gamma: d.gamma,
+        gamma_opt: d.gamma_opt,
+        iterations: d.steps.len(),
+        trace: d
+            .steps
+            .iter()
+            .map(|s| GammaTrace {
+                gamma: s.gamma,
+                feasible: s.infeasible.is_none(),
+                coupling: s.coupling,
+                note: s
+                    .infeasible
+                    .as_ref()
+                    .map(ToString::to_string)
+                    .or_else(|| s.rejected.clone()),
+            })
+            .collect(),
+        controller: Realization::of(&d.controller),
+        plant: PartitionedPlant::of(plant, nmeas, ncon),
+        certificate: d.certificate,
     })
 }

@@ -15,10 +15,10 @@
 //! assumed: the relative residual, the closed-loop matrix `A + R X` (it must be stable), and,
 //! when something fails, the Hamiltonian's eigenvalues, to say why `H ∉ dom(Ric)`.
 
+use faer::MatRef;
 use faer::linalg::solvers::{DenseSolveCore, SolveLstsqCore};
-use faer::{Mat, MatRef};
 use lti::Matrix;
-use lti::linalg::{balancing_scale, eigenvalues, eye, hcat, norm_fro, singular_values, symmetric_part, vcat};
+use lti::linalg::{balancing_scale, eigenvalues, eye, hcat, norm_fro, symmetric_part, vcat};
 
 /// A stabilising Riccati solution with the numbers that qualify it.
 #[derive(Debug, Clone)]
@@ -27,7 +27,9 @@ pub struct CareSolution {
     pub x: Matrix,
     /// Relative residual `‖AᵀX + XA + XRX + Q‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖R‖_F‖X‖²_F)`.
     pub residual: f64,
-    /// 2-norm condition number of the basis `[S₁₂; S₂₂ + I]` of the least-squares step.
+    /// Condition estimate of the basis `[S₁₂; S₂₂ + I]` of the least-squares step: the ratio
+    /// of the largest to the smallest diagonal entry of its QR factor `R` (a lower bound of
+    /// the 2-norm condition number, at no extra cost).
     pub basis_condition: f64,
     /// Condition estimate `(‖Q‖_F + ‖R‖_F ‖X‖²_F) / (‖X‖_F sep)`, with `sep` estimated by
     /// `2 min |Re λ(A + RX)|` (an upper bound of `sep(A_clᵀ, −A_cl)`, so this is optimistic
@@ -82,7 +84,7 @@ pub enum CareFailure {
     },
 }
 
-const MAX_SIGN_ITERATIONS: usize = 100;
+const MAX_SIGN_ITERATIONS: usize = 60;
 const RESIDUAL_LIMIT: f64 = 1e-8;
 /// Relative distance `|Re λ|/|λ|` of a closed-loop eigenvalue of `A + RX` from the imaginary
 /// axis below which the split of the Hamiltonian's spectrum is not trusted. Where γ_opt is set
@@ -132,19 +134,17 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
     let s22 = sign.as_ref().submatrix(n, n, n, n);
     let lhs = vcat(&[s12, (s22 + eye(n)).as_ref()]);
     let rhs = -vcat(&[(s11 + eye(n)).as_ref(), s21]);
-    let sv = singular_values(lhs.as_ref()).map_err(|_| CareFailure::IllConditionedBasis {
-        condition: f64::INFINITY,
-    })?;
-    let basis_condition = sv[0] / sv[n - 1];
+    let qr = lhs.as_ref().qr();
+    let r_diag: Vec<f64> = (0..n).map(|i| qr.R()[(i, i)].abs()).collect();
+    let basis_condition =
+        r_diag.iter().fold(0.0f64, |a, &v| a.max(v)) / r_diag.iter().fold(f64::INFINITY, |a, &v| a.min(v));
     if !(basis_condition < 1e14) {
         return Err(diagnose(CareFailure::IllConditionedBasis {
             condition: basis_condition,
         }));
     }
     let mut sol = rhs;
-    lhs.as_ref()
-        .qr()
-        .solve_lstsq_in_place_with_conj(faer::Conj::No, sol.as_mut());
+    qr.solve_lstsq_in_place_with_conj(faer::Conj::No, sol.as_mut());
     let x_s = symmetric_part(sol.as_ref().subrows(0, n));
     let x = Matrix::from_fn(n, n, |i, j| x_s[(i, j)] / (d[i] * d[j]));
 
@@ -228,15 +228,29 @@ fn matrix_sign(h: MatRef<'_, f64>) -> Option<(Matrix, usize)> {
         } else {
             1.0
         };
-        let next: Mat<f64> = (&z * c + &inv * (1.0 / c)) * 0.5;
-        let size = norm_fro(next.as_ref());
-        let change = norm_fro((&next - &z).as_ref()) / size;
-        z = next;
+        let (mut diff2, mut size2) = (0.0, 0.0);
+        for j in 0..m {
+            let (zj, ij) = (z.col_as_slice_mut(j), inv.col_as_slice(j));
+            for (zv, &iv) in zj.iter_mut().zip(ij) {
+                let next = 0.5 * (c * *zv + iv / c);
+                diff2 += (next - *zv) * (next - *zv);
+                size2 += next * next;
+                *zv = next;
+            }
+        }
+        let size = size2.sqrt();
+        let change = diff2.sqrt() / size;
         if !size.is_finite() {
             return None;
         }
         if change <= 1e-13 * (m as f64).sqrt() || (change <= 1e-6 && change > 0.5 * previous) {
             return Some((z, it));
+        }
+        if it >= 24 && change > 1e-2 {
+            // Scaled Newton reaches the quadratic phase in about log₂(1/δ) steps for
+            // eigenvalues at relative distance δ from the axis; still wandering after 24 means
+            // eigenvalues on (or within 1e-7 of) the imaginary axis.
+            return None;
         }
         previous = change;
     }

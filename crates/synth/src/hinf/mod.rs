@@ -2,10 +2,11 @@
 //! delivering a certified central controller.
 //!
 //! Steps: partition `P` as `hinfsyn(P, nmeas, ncon)` does; test assumption A1; normalise
-//! `D12`, `D21` by SVD (A2); test A3, A4; bracket γ_opt (powers of ten from a start above the
-//! `D11` bound) and bisect geometrically, `γ = √(γ_lo γ_hi)`, until `γ_hi/γ_lo − 1 ≤
-//! gamma_rel_tol`, with the full test of [`riccati_pair`] at every γ (X∞ ≥ 0, Y∞ ≥ 0,
-//! ρ(X∞Y∞) < γ², not only the closed-loop poles). The central controller degenerates as
+//! `D12`, `D21` by SVD (A2); test A3, A4; bracket γ_opt and narrow the bracket (regula falsi
+//! on the coupling margin where it applies, geometric bisection otherwise; see
+//! `search_gamma_opt`) until `γ_hi/γ_lo − 1 ≤ gamma_rel_tol`, with the full test of
+//! [`riccati_pair`] at every γ (X∞ ≥ 0, Y∞ ≥ 0, ρ(X∞Y∞) < γ², not only the closed-loop
+//! poles). The central controller degenerates as
 //! γ → γ_opt, so the delivered one is designed at `γ = γ_opt (1 + gamma_backoff)` and, if
 //! its certificate fails, at `γ_opt (1 + gamma_backoff · 2ᵏ)`, k = 1, 2, …, up to
 //! `max_raises` times.
@@ -58,6 +59,10 @@ impl Default for HinfOptions {
         }
     }
 }
+
+/// First level tried without a `gamma_range` (times `max(1, D11 bound)`): large enough to be
+/// feasible for any reasonably scaled plant, small enough that `γ²` stays far from overflow.
+pub const GAMMA_START: f64 = 1e12;
 
 /// Relative slack of the certificate: `‖P ⋆ K‖∞ ≤ γ (1 + CERTIFICATE_SLACK)`.
 pub const CERTIFICATE_SLACK: f64 = 1e-6;
@@ -113,6 +118,8 @@ pub struct GammaStep {
     pub gamma: f64,
     /// `None` when feasible, otherwise why not.
     pub infeasible: Option<Infeasible>,
+    /// `ρ(X∞Y∞)/γ²` when both Riccati equations were solved (below 1 when feasible).
+    pub coupling: Option<f64>,
     /// For the delivery steps: why the controller at this γ was rejected, if it was.
     pub rejected: Option<String>,
 }
@@ -222,31 +229,14 @@ pub fn synthesize(
     let np = &normalized.plant;
 
     let mut steps = Vec::new();
-    let test = |gamma: f64, steps: &mut Vec<GammaStep>| -> Result<RiccatiPair, Infeasible> {
-        let r = riccati_pair(np, gamma);
-        steps.push(GammaStep {
-            gamma,
-            infeasible: r.as_ref().err().cloned(),
-            rejected: None,
-        });
-        r
-    };
     let bound = riccati_pair::d11_bound(np);
-    let (mut lo, mut hi) = bracket(bound, options, &mut |g| test(g, &mut steps))?;
-    while hi / lo - 1.0 > options.gamma_rel_tol {
-        let mid = (lo * hi).sqrt();
-        match test(mid, &mut steps) {
-            Ok(_) => hi = mid,
-            Err(_) => lo = mid,
-        }
-    }
-    let gamma_opt = hi;
+    let gamma_opt = search_gamma_opt(bound, options, &mut steps, np)?;
 
     let mut last = String::new();
     let mut gamma = gamma_opt;
     for k in 0..=options.max_raises {
         gamma = gamma_opt * (1.0 + options.gamma_backoff * f64::from(1u32 << k.min(30)));
-        let pair = match test(gamma, &mut steps) {
+        let pair = match test_level(np, gamma, &mut steps) {
             Ok(p) => p,
             Err(e) => {
                 last = e.to_string();
@@ -313,61 +303,194 @@ fn validate(o: &HinfOptions) -> Result<(), HinfError> {
     Ok(())
 }
 
-/// Finds `lo < hi` with `hi` feasible and `lo` infeasible or at the lower limit.
-fn bracket(
+/// Finds γ_opt to `gamma_rel_tol` (the smallest feasible γ found, with an infeasible one
+/// within that relative distance below it).
+///
+/// Bracketing: from `gamma_range` if given, else from [`GAMMA_START`]` · max(bound, 1)`
+/// upwards by factors of 100 to a feasible level, or downwards (by decades, or straight to
+/// the coupling bound below) to an infeasible one. Every feasible
+/// level γ also gives a lower bound without a test: `X∞` and `Y∞` do not increase with γ, so
+/// no γ' ≤ √ρ(X∞(γ)Y∞(γ)) passes the coupling test.
+///
+/// Narrowing: where both ends have solved Riccati equations, γ_opt is where the coupling
+/// margin `f(γ) = ln(ρ(X∞Y∞)/γ²)` crosses zero, a smooth function nearly linear in `log γ`
+/// (ρ varies slowly): the next γ is the regula-falsi point in `log γ` (Illinois variant, so both ends move), kept `rel_tol/2`
+/// inside the bracket. Otherwise, or when six steps in a row have not halved the bracket,
+/// the step is geometric bisection `√(lo·hi)`, as for Hamiltonian-limited optima.
+fn search_gamma_opt(
     bound: f64,
     options: &HinfOptions,
-    test: &mut dyn FnMut(f64) -> Result<RiccatiPair, Infeasible>,
-) -> Result<(f64, f64), HinfError> {
+    steps: &mut Vec<GammaStep>,
+    np: &Partition,
+) -> Result<f64, HinfError> {
+    let rel_tol = options.gamma_rel_tol;
     let floor = bound * (1.0 + 1e-9);
-    if let Some((lo, hi)) = options.gamma_range {
-        if let Err(e) = test(hi) {
-            return Err(HinfError::Infeasible {
-                gamma_max: hi,
-                reason: e.to_string(),
-            });
-        }
-        let lo = lo.max(floor);
-        if lo >= hi {
-            return Ok((hi * (1.0 - options.gamma_rel_tol), hi));
-        }
-        return Ok((lo, hi));
-    }
-    let start = if bound > 0.0 { 2.0 * bound } else { 1.0 };
-    let mut gamma = start;
-    if test(gamma).is_ok() {
-        // Walk down by decades to an infeasible level (or the D11 bound).
-        let mut hi = gamma;
-        loop {
-            let next = (hi / 10.0).max(floor);
-            if next <= floor * (1.0 + 1e-12) || hi / next < 1.0 + 1e-12 {
-                return Ok((floor, hi));
-            }
-            if test(next).is_ok() {
-                hi = next;
-                if hi < 1e-300 {
-                    return Ok((0.0f64.max(floor), hi));
-                }
-            } else {
-                return Ok((next, hi));
-            }
-        }
-    }
-    let limit = start * 1e16;
-    loop {
-        let lo = gamma;
-        gamma *= 10.0;
-        match test(gamma) {
-            Ok(_) => return Ok((lo, gamma)),
-            Err(e) if gamma >= limit => {
+    let probe = |gamma: f64, steps: &mut Vec<GammaStep>| -> Result<Option<f64>, Infeasible> {
+        test_level(np, gamma, steps).map(|p| Some((p.rho_xy / (gamma * gamma)).ln()))
+    };
+    // Coupling lower bound from a feasible level with margin f = ln(ρ/γ²).
+    let coupling_bound =
+        |gamma: f64, f: Option<f64>| f.map_or(0.0, |f| gamma * (0.5 * f).exp() * (1.0 - 1e-9));
+
+    // (lo, f_lo, tested) and (hi, f_hi).
+    let (mut lo, mut f_lo, mut hi, mut f_hi);
+    if let Some((range_lo, range_hi)) = options.gamma_range {
+        match probe(range_hi, steps) {
+            Ok(f) => (hi, f_hi) = (range_hi, f),
+            Err(e) => {
                 return Err(HinfError::Infeasible {
-                    gamma_max: gamma,
+                    gamma_max: range_hi,
                     reason: e.to_string(),
                 });
             }
-            Err(_) => {}
+        }
+        lo = range_lo.max(floor).max(coupling_bound(hi, f_hi));
+        f_lo = None;
+        if lo >= hi {
+            return Ok(hi);
+        }
+    } else {
+        // Start near γ = ∞, where X∞ and Y∞ are the H2 (LQR and Kalman) solutions, which
+        // exist under A1–A4: the coupling bound from there usually lands close below γ_opt.
+        let start = GAMMA_START * bound.max(1.0);
+        match probe(start, steps) {
+            Ok(f) => {
+                (hi, f_hi) = (start, f);
+                (lo, f_lo) = (floor, None);
+                loop {
+                    let from_coupling = coupling_bound(hi, f_hi);
+                    let candidate = if from_coupling > floor {
+                        from_coupling
+                    } else {
+                        (hi / 10.0).max(floor)
+                    };
+                    if candidate <= floor * (1.0 + 1e-12) || candidate >= hi {
+                        lo = lo.max(candidate.min(hi));
+                        break;
+                    }
+                    match probe(candidate, steps) {
+                        Ok(f) => (hi, f_hi) = (candidate, f),
+                        Err(e) => {
+                            lo = candidate;
+                            f_lo = coupling_margin(&e);
+                            break;
+                        }
+                    }
+                }
+            }
+            Err(e) => {
+                let (mut below, mut f_below) = (start, coupling_margin(&e));
+                let limit = start * 1e16;
+                loop {
+                    let gamma = below * 100.0;
+                    match probe(gamma, steps) {
+                        Ok(f) => {
+                            (hi, f_hi) = (gamma, f);
+                            let bound_from_hi = coupling_bound(hi, f_hi);
+                            if bound_from_hi > below {
+                                (lo, f_lo) = (bound_from_hi, None);
+                            } else {
+                                (lo, f_lo) = (below, f_below);
+                            }
+                            break;
+                        }
+                        Err(e) if gamma >= limit => {
+                            return Err(HinfError::Infeasible {
+                                gamma_max: gamma,
+                                reason: infeasible_hint(&e),
+                            });
+                        }
+                        Err(e) => (below, f_below) = (gamma, coupling_margin(&e)),
+                    }
+                }
+            }
         }
     }
+
+    // The infeasible level used for interpolation, which the coupling bound may have passed.
+    let mut below = f_lo.map(|f| (lo, f));
+    let mut last_moved_hi: Option<bool> = None;
+    let mut halving_width = (hi / lo).ln();
+    let mut since_halving = 0;
+    while hi / lo - 1.0 > rel_tol {
+        let next = match (below, f_hi) {
+            (Some((gl, fl)), Some(fh)) if since_halving < 6 && fl > 0.0 && fh < 0.0 => {
+                let t = fl / (fl - fh);
+                let inset = 0.5 * rel_tol * hi;
+                (gl.ln() + t * (hi / gl).ln()).exp().clamp(lo + inset, hi - inset)
+            }
+            // A lower end from the coupling bound is worth testing when there is nothing to
+            // interpolate with: below a coupling-limited optimum it yields a margin.
+            (None, _) if lo > floor && !steps.iter().any(|s| s.gamma == lo) => lo,
+            _ => (lo * hi).sqrt(),
+        };
+        match probe(next, steps) {
+            Ok(f) => {
+                (hi, f_hi) = (next, f);
+                if last_moved_hi == Some(true) {
+                    below = below.map(|(g, f)| (g, 0.5 * f));
+                }
+                let bound_from_hi = coupling_bound(hi, f_hi);
+                if bound_from_hi > lo && bound_from_hi < hi {
+                    lo = bound_from_hi;
+                }
+                last_moved_hi = Some(true);
+            }
+            Err(e) => {
+                lo = next;
+                below = coupling_margin(&e).map(|f| (next, f));
+                if last_moved_hi == Some(false) {
+                    f_hi = f_hi.map(|f| 0.5 * f);
+                }
+                last_moved_hi = Some(false);
+            }
+        }
+        if (hi / lo).ln() <= 0.5 * halving_width {
+            halving_width = (hi / lo).ln();
+            since_halving = 0;
+        } else {
+            since_halving += 1;
+        }
+    }
+    Ok(hi)
+}
+
+/// Runs the Riccati test at γ and records it.
+fn test_level(np: &Partition, gamma: f64, steps: &mut Vec<GammaStep>) -> Result<RiccatiPair, Infeasible> {
+    let r = riccati_pair(np, gamma);
+    let coupling = match &r {
+        Ok(p) => Some(p.rho_xy / (gamma * gamma)),
+        Err(e) => coupling_margin(e).map(f64::exp),
+    };
+    steps.push(GammaStep {
+        gamma,
+        infeasible: r.as_ref().err().cloned(),
+        coupling,
+        rejected: None,
+    });
+    r
+}
+
+/// `ln(ρ(X∞Y∞)/γ²)` of a level that failed only the coupling test.
+fn coupling_margin(e: &Infeasible) -> Option<f64> {
+    match e {
+        Infeasible::Coupling { ratio } => Some(ratio.ln()),
+        _ => None,
+    }
+}
+
+/// Why even a huge γ fails, with what that usually means.
+fn infeasible_hint(e: &Infeasible) -> String {
+    let hint = match e {
+        Infeasible::XRiccati(_) | Infeasible::XIndefinite { .. } => {
+            "; at such γ the X∞ equation is nearly the LQR one, so (A, B2) is nearly not stabilisable or A3 nearly fails"
+        }
+        Infeasible::YRiccati(_) | Infeasible::YIndefinite { .. } => {
+            "; at such γ the Y∞ equation is nearly the Kalman one, so (C2, A) is nearly not detectable or A4 nearly fails"
+        }
+        _ => "",
+    };
+    format!("{e}{hint}")
 }
 
 /// Checks a controller on the user's plant; `Err` says why it fails.
@@ -388,14 +511,18 @@ fn certify(
             "closed loop is not stable (spectral abscissa {abscissa:.3e})"
         ));
     }
-    let norm = hinf_norm(
-        &closed,
-        HinfNormOptions {
-            rel_tol: options.norm_rel_tol,
-            ..Default::default()
-        },
-    )
-    .map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
+    // Two independent routes, on two threads: the level-set norm (an attained value) and the
+    // bounded-real Riccati equation at γ (1 + slack) (a proof of the upper bound).
+    let level = gamma * (1.0 + CERTIFICATE_SLACK);
+    let norm_options = HinfNormOptions {
+        rel_tol: options.norm_rel_tol,
+        ..Default::default()
+    };
+    let (norm, brl) = rayon::join(
+        || hinf_norm(&closed, norm_options),
+        || crate::riccati::bounded_real(&closed, level),
+    );
+    let norm = norm.map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
     let ratio = norm.value / gamma;
     if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
         return Err(format!(
@@ -403,10 +530,11 @@ fn certify(
             norm.value
         ));
     }
-    // Second route for the upper bound: the bounded-real Riccati equation at γ (1 + slack).
-    let level = gamma * (1.0 + CERTIFICATE_SLACK);
-    let brl = crate::riccati::bounded_real(&closed, level)
-        .map_err(|e| format!("bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:e}) = {level:.9e} does not confirm ‖P ⋆ K‖∞ < {level:.9e}: {e}"))?;
+    let brl = brl.map_err(|e| {
+        format!(
+            "bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:e}) = {level:.9e} does not confirm ‖P ⋆ K‖∞ < {level:.9e}: {e}"
+        )
+    })?;
     Ok(Certificate {
         gamma,
         gamma_opt,

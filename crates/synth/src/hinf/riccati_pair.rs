@@ -123,20 +123,19 @@ pub fn riccati_pair(p: &Partition, gamma: f64) -> Result<RiccatiPair, Infeasible
     let ax = &p.a - &b * &r_inv * d1dot.transpose() * &p.c1;
     let rx = sym(-(&b * &r_inv * b.transpose()));
     let qx = sym(p.c1.transpose() * (eye(nz) - &d1dot * &r_inv * d1dot.transpose()) * &p.c1);
-    let x = care(ax.as_ref(), rx.as_ref(), qx.as_ref()).map_err(Infeasible::XRiccati)?;
-    let x_min_eig = min_eig(x.x.as_ref());
-    if x_min_eig < -PSD_TOL * max_abs_eig(x.x.as_ref()).max(f64::MIN_POSITIVE) {
-        return Err(Infeasible::XIndefinite { min_eig: x_min_eig });
-    }
     // Y∞: A_y = Aᵀ − Cᵀ R̃⁻¹ D•1 B1ᵀ, R_y = −Cᵀ R̃⁻¹ C, Q_y = B1 (I − D•1ᵀ R̃⁻¹ D•1) B1ᵀ.
     let ay = p.a.transpose() - c.transpose() * &rt_inv * &ddot1 * p.b1.transpose();
     let ry = sym(-(c.transpose() * &rt_inv * &c));
     let qy = sym(&p.b1 * (eye(nw) - ddot1.transpose() * &rt_inv * &ddot1) * p.b1.transpose());
-    let y = care(ay.as_ref(), ry.as_ref(), qy.as_ref()).map_err(Infeasible::YRiccati)?;
-    let y_min_eig = min_eig(y.x.as_ref());
-    if y_min_eig < -PSD_TOL * max_abs_eig(y.x.as_ref()).max(f64::MIN_POSITIVE) {
-        return Err(Infeasible::YIndefinite { min_eig: y_min_eig });
-    }
+    // The two equations are independent: solve them on two threads.
+    let (x, y) = rayon::join(
+        || care(ax.as_ref(), rx.as_ref(), qx.as_ref()),
+        || care(ay.as_ref(), ry.as_ref(), qy.as_ref()),
+    );
+    let x = x.map_err(Infeasible::XRiccati)?;
+    let x_min_eig = min_eig_checked(x.x.as_ref()).map_err(|min_eig| Infeasible::XIndefinite { min_eig })?;
+    let y = y.map_err(Infeasible::YRiccati)?;
+    let y_min_eig = min_eig_checked(y.x.as_ref()).map_err(|min_eig| Infeasible::YIndefinite { min_eig })?;
     let rho_xy = spectral_radius((&x.x * &y.x).as_ref());
     if !(rho_xy < g2) {
         return Err(Infeasible::Coupling { ratio: rho_xy / g2 });
@@ -164,17 +163,17 @@ fn sym(m: Matrix) -> Matrix {
     lti::linalg::symmetric_part(m.as_ref())
 }
 
-fn min_eig(m: MatRef<'_, f64>) -> f64 {
-    symmetric_eigenvalues(m)
-        .ok()
-        .and_then(|e| e.first().copied())
-        .unwrap_or(f64::NEG_INFINITY)
-}
-
-fn max_abs_eig(m: MatRef<'_, f64>) -> f64 {
-    symmetric_eigenvalues(m)
-        .map(|e| e.iter().fold(0.0f64, |a, v| a.max(v.abs())))
-        .unwrap_or(f64::NEG_INFINITY)
+/// The smallest eigenvalue of a symmetric matrix, or `Err(it)` when it is negative beyond
+/// [`PSD_TOL`] relative to the largest magnitude (or the eigenvalues cannot be computed).
+fn min_eig_checked(m: MatRef<'_, f64>) -> Result<f64, f64> {
+    let eig = symmetric_eigenvalues(m).map_err(|_| f64::NAN)?;
+    let Some(&min) = eig.first() else { return Ok(0.0) };
+    let largest = eig.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    if min < -PSD_TOL * largest.max(f64::MIN_POSITIVE) {
+        Err(min)
+    } else {
+        Ok(min)
+    }
 }
 
 /// `ρ(M)`; for `M = X Y` with `X, Y ≥ 0` the eigenvalues are real and non-negative.

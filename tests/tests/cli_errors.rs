@@ -1,0 +1,597 @@
+//! The command line end to end: every error class of a design file gives a clear message on
+//! stderr, a non-zero exit without a panic, and leaves no controller file (nor a temporary one)
+//! in the output directory; the issue's example design goes through `synth` and `inspect`.
+//!
+//! How the binary is run: the test builds it once with `cargo build --release -p xtask
+//! --message-format=json` (the same build as `cargo xtask …`, so it is usually up to date
+//! already and costs nothing) and takes the executable's path from cargo's own artifact
+//! message. That is independent of `CARGO_TARGET_DIR`, `--target` and build-directory settings,
+//! and the tests then run the binary directly, without cargo's overhead or its lock per call.
+//! `cargo run` per call was rejected: it takes the build lock each time and mixes cargo's own
+//! diagnostics into stderr.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+use serde_json::Value;
+
+/// The example design of the issue, verbatim.
+const EXAMPLE: &str = r#"(
+    name: "example",
+    plant: StateSpace(
+        a: [[-1.0, 2.0], [0.0, -3.0]],
+        b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]],
+        c: [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]],
+        d: [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
+        nmeas: 1,
+        ncon: 1,
+    ),
+)
+"#;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
+}
+
+fn xtask() -> &'static Path {
+    static BIN: OnceLock<PathBuf> = OnceLock::new();
+    BIN.get_or_init(|| {
+        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+        let out = Command::new(cargo)
+            .current_dir(workspace_root())
+            .args([
+                "build",
+                "--release",
+                "--quiet",
+                "-p",
+                "xtask",
+                "--message-format=json",
+            ])
+            .output()
+            .expect("running cargo build");
+        assert!(
+            out.status.success(),
+            "building xtask failed:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+            .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "xtask")
+            .find_map(|m| m["executable"].as_str().map(PathBuf::from))
+            .expect("cargo reported no xtask executable")
+    })
+}
+
+fn run(args: &[&str], cwd: &Path) -> Output {
+    Command::new(xtask())
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .expect("running xtask")
+}
+
+struct Failure {
+    stderr: String,
+}
+
+/// Writes `text` to `dir/<file>`, runs `synth` into an existing empty `dir/out` and checks the
+/// failure: non-zero exit (not a panic's 101), no panic text, a message on stderr, and
+/// `dir/out` still empty.
+fn synth_fails(text: &str, file: &str) -> Failure {
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join(file);
+    std::fs::write(&design, text).unwrap();
+    let out_dir = dir.path().join("out");
+    std::fs::create_dir(&out_dir).unwrap();
+    let out = run(
+        &[
+            "synth",
+            design.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let code = out.status.code();
+    assert!(
+        !out.status.success(),
+        "{file}: synth succeeded:\n{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert_ne!(code, Some(101), "{file}: exit code 101 (a panic):\n{stderr}");
+    assert!(code.is_some(), "{file}: killed by a signal:\n{stderr}");
+    assert!(!stderr.contains("panicked"), "{file}: panic:\n{stderr}");
+    assert!(
+        stderr.trim_start().starts_with("error"),
+        "{file}: stderr:\n{stderr}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(left.is_empty(), "{file}: files left in --out: {left:?}");
+    assert!(
+        !dir.path().join("controllers").exists(),
+        "{file}: a default controllers/ was created"
+    );
+    // The message names the design file.
+    assert!(
+        stderr.contains(file),
+        "{file}: message does not name the file:\n{stderr}"
+    );
+    // The chain of causes is not printed twice: the end of the message occurs once.
+    let first_line = stderr.lines().next().unwrap_or("");
+    let chars: Vec<char> = first_line.chars().collect();
+    let tail: String = chars[chars.len().saturating_sub(50)..].iter().collect();
+    assert_eq!(
+        first_line.matches(tail.as_str()).count(),
+        1,
+        "{file}: message repeats itself:\n{stderr}"
+    );
+    Failure { stderr }
+}
+
+fn assert_contains(f: &Failure, needles: &[&str], what: &str) {
+    for n in needles {
+        assert!(f.stderr.contains(n), "{what}: stderr lacks {n:?}:\n{}", f.stderr);
+    }
+}
+
+/// `line:col` (1-based) of the first occurrence of `needle` in `text`.
+fn position_of(text: &str, needle: &str) -> (usize, usize) {
+    for (i, line) in text.lines().enumerate() {
+        if let Some(at) = line.find(needle) {
+            return (i + 1, line[..at].chars().count() + 1);
+        }
+    }
+    panic!("{needle:?} not in the text");
+}
+
+fn replace_once(text: &str, from: &str, to: &str) -> String {
+    assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
+    text.replacen(from, to, 1)
+}
+
+#[test]
+fn malformed_ron_gives_file_line_column() {
+    // A missing comma between two matrix entries: the parser stops at the second entry.
+    let text = replace_once(EXAMPLE, "[[-1.0, 2.0]", "[[-1.0 2.0]");
+    let (line, col) = position_of(&text, " 2.0]");
+    let f = synth_fails(&text, "malformed.ron");
+    assert_contains(
+        &f,
+        &[&format!("malformed.ron:{line}:{}", col + 1)],
+        "malformed RON",
+    );
+    // An unclosed structure: at least file:line:col.
+    let text = EXAMPLE.trim_end().trim_end_matches(')').to_string();
+    let f = synth_fails(&text, "unclosed.ron");
+    let re_ok = f.stderr.split("unclosed.ron:").nth(1).is_some_and(|rest| {
+        let mut parts = rest.splitn(3, ':');
+        parts.next().is_some_and(|l| l.parse::<usize>().is_ok())
+            && parts.next().is_some_and(|c| c.parse::<usize>().is_ok())
+    });
+    assert!(re_ok, "no file:line:col in:\n{}", f.stderr);
+}
+
+#[test]
+fn unknown_field_is_named() {
+    let text = replace_once(EXAMPLE, "nmeas: 1,", "nmeas: 1,\n        nmaes: 2,");
+    let (line, _) = position_of(&text, "nmaes");
+    let f = synth_fails(&text, "unknown.ron");
+    assert_contains(&f, &["nmaes", &format!("unknown.ron:{line}:")], "unknown field");
+    // At the top level too.
+    let text = replace_once(
+        EXAMPLE,
+        "    name: \"example\",",
+        "    name: \"example\",\n    gama: 1.0,",
+    );
+    let f = synth_fails(&text, "unknown_top.ron");
+    assert_contains(&f, &["gama"], "unknown top-level field");
+    // And in the hinf settings.
+    let text = replace_once(EXAMPLE, "\n)\n", "\n    hinf: (gamma_rel_tl: 1e-6),\n)\n");
+    let f = synth_fails(&text, "unknown_hinf.ron");
+    assert_contains(&f, &["gamma_rel_tl"], "unknown hinf field");
+}
+
+#[test]
+fn missing_field_is_named() {
+    let text = replace_once(EXAMPLE, "        ncon: 1,\n", "");
+    let f = synth_fails(&text, "missing.ron");
+    assert_contains(&f, &["ncon", "missing"], "missing field");
+    let text = replace_once(EXAMPLE, "    name: \"example\",\n", "");
+    let f = synth_fails(&text, "missing_name.ron");
+    assert_contains(&f, &["name"], "missing name");
+}
+
+fn mentions_shape(text: &str, rows: usize, cols: usize) -> bool {
+    [
+        format!("{rows}×{cols}"),
+        format!("{rows}x{cols}"),
+        format!("({rows}, {cols})"),
+    ]
+    .iter()
+    .any(|s| text.contains(s.as_str()))
+}
+
+#[test]
+fn wrong_matrix_shape_names_matrix_and_shapes() {
+    // B with a third row: found 3×3, expected 2×3 (two states).
+    let text = replace_once(
+        EXAMPLE,
+        "b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]",
+        "b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0], [0.0, 0.0, 0.0]]",
+    );
+    let f = synth_fails(&text, "shape_b.ron");
+    assert!(
+        f.stderr.contains("plant.b") || f.stderr.contains("matrix B"),
+        "{}",
+        f.stderr
+    );
+    assert!(
+        mentions_shape(&f.stderr, 3, 3) && mentions_shape(&f.stderr, 2, 3),
+        "{}",
+        f.stderr
+    );
+    // D with a missing column: found 3×2, expected 3×3.
+    let text = replace_once(
+        EXAMPLE,
+        "d: [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]",
+        "d: [[0.0, 0.0], [0.0, 0.0], [0.0, 1.0]]",
+    );
+    let f = synth_fails(&text, "shape_d.ron");
+    assert!(
+        f.stderr.contains("plant.d") || f.stderr.contains("matrix D"),
+        "{}",
+        f.stderr
+    );
+    assert!(
+        mentions_shape(&f.stderr, 3, 2) && mentions_shape(&f.stderr, 3, 3),
+        "{}",
+        f.stderr
+    );
+    // C with three columns: found 3×3, expected 3×2.
+    let text = replace_once(
+        EXAMPLE,
+        "c: [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]]",
+        "c: [[1.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]",
+    );
+    let f = synth_fails(&text, "shape_c.ron");
+    assert!(
+        f.stderr.contains("plant.c") || f.stderr.contains("matrix C"),
+        "{}",
+        f.stderr
+    );
+    assert!(
+        mentions_shape(&f.stderr, 3, 3) && mentions_shape(&f.stderr, 3, 2),
+        "{}",
+        f.stderr
+    );
+    // A not square.
+    let text = replace_once(
+        EXAMPLE,
+        "a: [[-1.0, 2.0], [0.0, -3.0]]",
+        "a: [[-1.0, 2.0, 0.0], [0.0, -3.0, 0.0]]",
+    );
+    let f = synth_fails(&text, "shape_a.ron");
+    assert!(
+        f.stderr.contains("plant.a") || f.stderr.contains("matrix A"),
+        "{}",
+        f.stderr
+    );
+    // nmeas too large for the outputs.
+    let text = replace_once(EXAMPLE, "nmeas: 1,", "nmeas: 3,");
+    let f = synth_fails(&text, "nmeas.ron");
+    assert_contains(&f, &["nmeas"], "nmeas out of range");
+}
+
+#[test]
+fn ragged_matrix_is_rejected_with_position() {
+    let text = replace_once(EXAMPLE, "c: [[1.0, 0.0], [0.0, 0.0]", "c: [[1.0, 0.0], [0.0]");
+    let (line, _) = position_of(&text, "c: [[1.0");
+    let f = synth_fails(&text, "ragged.ron");
+    assert_contains(&f, &[&format!("ragged.ron:{line}:")], "ragged matrix");
+    assert!(
+        f.stderr.contains("different lengths") || f.stderr.contains("ragged"),
+        "{}",
+        f.stderr
+    );
+}
+
+#[test]
+fn non_finite_numbers_are_rejected() {
+    for (value, file) in [("inf", "inf.ron"), ("NaN", "nan.ron"), ("-inf", "neginf.ron")] {
+        let text = replace_once(EXAMPLE, "[[-1.0, 2.0]", &format!("[[-1.0, {value}]"));
+        let (line, _) = position_of(&text, "a: [[");
+        let f = synth_fails(&text, file);
+        assert_contains(&f, &[&format!("{file}:{line}:"), "finite"], file);
+    }
+    // A number too large for f64 parses as infinity: rejected the same way.
+    let text = replace_once(EXAMPLE, "[[-1.0, 2.0]", "[[-1.0, 1e999]");
+    let f = synth_fails(&text, "overflow.ron");
+    assert_contains(&f, &["finite"], "1e999");
+}
+
+#[test]
+fn failed_assumptions_are_named() {
+    // A2: D12 = 0 (the control does not appear in z).
+    let text = replace_once(
+        EXAMPLE,
+        "[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]",
+        "[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]",
+    );
+    let f = synth_fails(&text, "a2.ron");
+    assert_contains(&f, &["A2", "D12"], "A2 (D12 = 0)");
+    // A2: D21 = 0 (no sensor noise).
+    let text = replace_once(
+        EXAMPLE,
+        "[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]",
+        "[0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]",
+    );
+    let f = synth_fails(&text, "a2_d21.ron");
+    assert_contains(&f, &["A2", "D21"], "A2 (D21 = 0)");
+    // A1: an unstable mode at λ = 1 that y = x2 + w2 does not see (A diagonal).
+    let text = replace_once(
+        EXAMPLE,
+        "a: [[-1.0, 2.0], [0.0, -3.0]]",
+        "a: [[1.0, 0.0], [0.0, -3.0]]",
+    );
+    let f = synth_fails(&text, "a1.ron");
+    assert_contains(&f, &["A1"], "A1");
+    assert!(
+        f.stderr.contains("detectable") || f.stderr.contains("observ"),
+        "{}",
+        f.stderr
+    );
+    // A3: an undamped mode at ω = 2 that z = [0; u] does not weigh (C1 = 0).
+    let text = replace_once(
+        EXAMPLE,
+        "a: [[-1.0, 2.0], [0.0, -3.0]]",
+        "a: [[0.0, 2.0], [-2.0, 0.0]]",
+    );
+    let text = replace_once(&text, "c: [[1.0, 0.0], [0.0, 0.0]", "c: [[0.0, 0.0], [0.0, 0.0]");
+    let f = synth_fails(&text, "a3.ron");
+    assert_contains(&f, &["A3"], "A3");
+    assert!(
+        f.stderr.contains("2.000000e0") || f.stderr.contains("ω = 2"),
+        "A3 frequency:\n{}",
+        f.stderr
+    );
+    // A4: the same mode, not excited by w and y = x2 + w2 with B1 = 0.
+    let text = replace_once(
+        EXAMPLE,
+        "a: [[-1.0, 2.0], [0.0, -3.0]]",
+        "a: [[0.0, 2.0], [-2.0, 0.0]]",
+    );
+    let text = replace_once(
+        &text,
+        "b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]",
+        "b: [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]",
+    );
+    let f = synth_fails(&text, "a4.ron");
+    assert_contains(&f, &["A4"], "A4");
+    assert!(
+        f.stderr.contains("2.000000e0") || f.stderr.contains("ω = 2"),
+        "A4 frequency:\n{}",
+        f.stderr
+    );
+}
+
+#[test]
+fn infeasible_gamma_range_fails() {
+    // γ_opt of the example is 1 (crates/synth/tests/hinf_analytic.rs, second route): a range
+    // entirely below it is infeasible.
+    let text = replace_once(EXAMPLE, "\n)\n", "\n    hinf: (gamma_range: (0.1, 0.5)),\n)\n");
+    let f = synth_fails(&text, "infeasible.ron");
+    assert!(
+        f.stderr.contains("gamma_range")
+            || f.stderr.contains("achievable")
+            || f.stderr.contains("infeasible"),
+        "{}",
+        f.stderr
+    );
+    assert!(
+        f.stderr.contains("5.000000e-1") || f.stderr.contains("0.5"),
+        "{}",
+        f.stderr
+    );
+    // An invalid range is an error too.
+    let text = replace_once(EXAMPLE, "\n)\n", "\n    hinf: (gamma_range: (2.0, 1.0)),\n)\n");
+    let f = synth_fails(&text, "bad_range.ron");
+    assert_contains(&f, &["gamma_range"], "reversed range");
+}
+
+#[test]
+fn example_design_synthesises_and_inspects() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = dir.path().join("example.ron");
+    std::fs::write(&design, EXAMPLE).unwrap();
+    let out_dir = dir.path().join("controllers_out");
+    let out = run(
+        &[
+            "synth",
+            design.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "synth failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("gamma_opt") || stdout.contains("γ_opt"),
+        "{stdout}"
+    );
+    let file = out_dir.join("example.controller.ron");
+    assert!(file.is_file(), "no controller file");
+    let entries: Vec<_> = std::fs::read_dir(&out_dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(entries.len(), 1, "extra files in --out: {entries:?}");
+    let file_s = file.to_str().unwrap();
+
+    // inspect --json.
+    let out = run(&["inspect", file_s, "--json"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).expect("inspect --json prints JSON");
+    for key in [
+        "name",
+        "kind",
+        "gamma",
+        "gamma_opt",
+        "controller",
+        "plant",
+        "certificate",
+    ] {
+        assert!(v.get(key).is_some(), "inspect --json lacks {key}: {v}");
+    }
+    assert_eq!(v["name"], "example");
+    for key in ["a", "b", "c", "d"] {
+        assert!(v["controller"][key].is_array(), "controller.{key}");
+        assert!(v["plant"][key].is_array(), "plant.{key}");
+    }
+    assert_eq!(v["plant"]["nmeas"], 1);
+    assert_eq!(v["plant"]["ncon"], 1);
+    // The plant is the design's, row-major.
+    let rows = |x: &Value| -> Vec<Vec<f64>> {
+        x.as_array()
+            .unwrap()
+            .iter()
+            .map(|r| {
+                r.as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|e| e.as_f64().unwrap())
+                    .collect()
+            })
+            .collect()
+    };
+    assert_eq!(rows(&v["plant"]["a"]), vec![vec![-1.0, 2.0], vec![0.0, -3.0]]);
+    assert_eq!(
+        rows(&v["plant"]["b"]),
+        vec![vec![1.0, 0.0, 1.0], vec![0.0, 1.0, 1.0]]
+    );
+    assert_eq!(
+        rows(&v["plant"]["c"]),
+        vec![vec![1.0, 0.0], vec![0.0, 0.0], vec![0.0, 1.0]]
+    );
+    assert_eq!(
+        rows(&v["plant"]["d"]),
+        vec![vec![0.0, 0.0, 0.0], vec![0.0, 0.0, 1.0], vec![0.0, 1.0, 0.0]]
+    );
+    // Controller shapes: order n_K, one measurement, one control.
+    let (ka, kb, kc, kd) = (
+        rows(&v["controller"]["a"]),
+        rows(&v["controller"]["b"]),
+        rows(&v["controller"]["c"]),
+        rows(&v["controller"]["d"]),
+    );
+    let nk = ka.len();
+    assert!(ka.iter().all(|r| r.len() == nk));
+    assert!(kb.len() == nk && kb.iter().all(|r| r.len() == 1));
+    assert!(kc.len() == 1 && kc[0].len() == nk);
+    assert!(kd.len() == 1 && kd[0].len() == 1);
+    // γ_opt = 1 (second route in crates/synth/tests/hinf_analytic.rs); γ above it; certificate.
+    let gamma = v["gamma"].as_f64().unwrap();
+    let gamma_opt = v["gamma_opt"].as_f64().unwrap();
+    assert!((gamma_opt - 1.0).abs() <= 1e-6, "γ_opt {gamma_opt}");
+    assert!(gamma > gamma_opt && gamma < 1.2, "γ {gamma}");
+    let cert = &v["certificate"];
+    assert!(cert["closed_loop_abscissa"].as_f64().unwrap() < 0.0, "{cert}");
+    let norm = cert["closed_loop_hinf_norm"].as_f64().unwrap();
+    assert!(
+        norm <= gamma * (1.0 + 1e-6) && norm >= gamma_opt * (1.0 - 1e-6),
+        "{cert}"
+    );
+
+    // Human-readable inspect works too.
+    let out = run(&["inspect", file_s], dir.path());
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("example"));
+
+    // --export m with an explicit output path, and with the default one.
+    let m_path = dir.path().join("K.m");
+    let out = run(
+        &[
+            "inspect",
+            file_s,
+            "--export",
+            "m",
+            "--output",
+            m_path.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let script = std::fs::read_to_string(&m_path).unwrap();
+    assert!(script.contains("K = ss(A, B, C, D)"), "{script}");
+    for name in ["A = ", "B = ", "C = ", "D = "] {
+        assert!(script.contains(name), "{name} missing from the script:\n{script}");
+    }
+    let out = run(&["inspect", file_s, "--export", "m"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let default_m = out_dir.join("example.controller.m");
+    assert!(
+        default_m.is_file(),
+        "default export path: {}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+
+    // --export json: plain {a, b, c, d}, equal to the controller in --json.
+    let j_path = dir.path().join("K.json");
+    let out = run(
+        &[
+            "inspect",
+            file_s,
+            "--export",
+            "json",
+            "--output",
+            j_path.to_str().unwrap(),
+        ],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let k: Value = serde_json::from_str(&std::fs::read_to_string(&j_path).unwrap()).expect("valid JSON");
+    for key in ["a", "b", "c", "d"] {
+        assert_eq!(rows(&k[key]), rows(&v["controller"][key]), "export json {key}");
+    }
+}
+
+#[test]
+fn inspect_errors_are_clean() {
+    let dir = tempfile::tempdir().unwrap();
+    let check = |args: &[&str], what: &str| {
+        let out = run(args, dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{what}: succeeded");
+        assert_ne!(out.status.code(), Some(101), "{what}: panic");
+        assert!(!stderr.contains("panicked"), "{what}: {stderr}");
+        assert!(!stderr.trim().is_empty(), "{what}: no message");
+        stderr.into_owned()
+    };
+    let missing = dir.path().join("nope.controller.ron");
+    let s = check(&["inspect", missing.to_str().unwrap()], "missing file");
+    assert!(s.contains("nope.controller.ron"), "{s}");
+    let bad = dir.path().join("bad.controller.ron");
+    std::fs::write(&bad, "(format: \"ffsms-controller/1\", name: )").unwrap();
+    let s = check(
+        &["inspect", bad.to_str().unwrap(), "--json"],
+        "malformed controller file",
+    );
+    assert!(s.contains("bad.controller.ron:1:"), "{s}");
+    // A design file is not a controller file.
+    let design = dir.path().join("example.ron");
+    std::fs::write(&design, EXAMPLE).unwrap();
+    check(&["inspect", design.to_str().unwrap()], "design given to inspect");
+}
