@@ -18,8 +18,11 @@ pub enum Export {
 /// Arguments of `inspect`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The controller file.
+    /// A controller file, or a design file (then its weights are shown).
     file: PathBuf,
+    /// For a design file: also show each weight's gain at this frequency (rad/s).
+    #[arg(long)]
+    frequency: Option<f64>,
     /// Print the whole file as JSON.
     #[arg(long, conflicts_with = "export")]
     json: bool,
@@ -31,8 +34,11 @@ pub struct Args {
     output: Option<PathBuf>,
 }
 
-/// Shows, prints as JSON, or exports a controller.
+/// Shows, prints as JSON, or exports a controller; or shows a design's weights.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if !is_controller_file(&args.file)? {
+        return inspect_design(args);
+    }
     let file = ControllerFile::load(&args.file)?;
     if let Some(format) = args.export {
         return export(args, &file, format);
@@ -195,4 +201,51 @@ fn octave_script(name: &str, r: &Realization) -> String {
         mat(&r.c, n),
         mat(&r.d, nu),
     )
+}
+
+/// Whether a file is a controller file (it carries the format tag) rather than a design.
+fn is_controller_file(path: &std::path::Path) -> anyhow::Result<bool> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    Ok(synth::design::locate_field(&text, "format").is_some())
+}
+
+/// Shows a design file: its kind and, for MB-PD/H∞ designs, each weight's realization and
+/// gains at DC, at `--frequency` and at high frequency.
+fn inspect_design(args: &Args) -> anyhow::Result<()> {
+    use synth::design::{Design, PlantSpec};
+    let design = Design::load(&args.file)?;
+    println!("design       {}", design.file.name);
+    let PlantSpec::MbPdHinf(spec) = &design.file.plant else {
+        println!("kind         {}", match design.file.plant {
+            PlantSpec::StateSpace(_) => "generalized plant (StateSpace)",
+            PlantSpec::MbPd(_) => "MB-PD (no weights)",
+            PlantSpec::MbPdHinf(_) => unreachable!(),
+        });
+        return Ok(());
+    };
+    println!("kind         MB-PD/H∞");
+    let model = synth::physical::PlantDescription::load_for_design(&design.path, &spec.mbpd.physical)?;
+    let weights = spec.weights.check(model.joints()).with_context(|| format!("weights of {}", args.file.display()))?;
+    for w in [&weights.w_u, &weights.w_e, &weights.w_d, &weights.w_n] {
+        let r = w.realization();
+        println!(
+            "{:<12} {}×{} diagonal, {} states; |W| at DC {:?}, at ∞ {:?}",
+            w.name(),
+            w.size(),
+            w.size(),
+            r.nstates(),
+            w.dc_gains(),
+            w.high_frequency_gains()
+        );
+        if let Some(omega) = args.frequency {
+            println!("{:<12} |W| at {omega} rad/s {:?}", "", w.gains_at(omega));
+        }
+        if r.nstates() > 0 {
+            println!("{:<12} A = {:?}", "", Realization::of(r).a.rows());
+            println!("{:<12} B = {:?}", "", Realization::of(r).b.rows());
+            println!("{:<12} C = {:?}", "", Realization::of(r).c.rows());
+        }
+        println!("{:<12} D = {:?}", "", Realization::of(r).d.rows());
+    }
+    Ok(())
 }

@@ -120,7 +120,7 @@ pub struct Partition {
 impl Partition {
     /// Splits `P` with `nmeas` measurements and `ncon` controls.
     pub fn of(p: &StateSpace, nmeas: usize, ncon: usize) -> Result<Self, LtiError> {
-        if ncon == 0 || nmeas == 0 || ncon >= p.ninputs() + 1 || nmeas >= p.noutputs() + 1 {
+        if ncon == 0 || nmeas == 0 || ncon > p.ninputs() || nmeas > p.noutputs() {
             return Err(incompatible(format!(
                 "partition: plant has {} inputs and {} outputs; ncon = {ncon} and nmeas = {nmeas} must be at least 1 and at most those sizes",
                 p.ninputs(),

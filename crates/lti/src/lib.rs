@@ -5,6 +5,9 @@
 //! closed loops (series, parallel, feedback, lower LFT `P ⋆ K`), frequency responses, the
 //! spectral abscissa and the H∞ norm by the level-set (Bruinsma–Steinbuch) method.
 
+// Checks are written `!(x < limit)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 mod error;
 pub mod hinf_norm;
 pub mod interconnect;

@@ -214,11 +214,12 @@ fn freq_response(a: &Matrix, b: &Matrix, c: &Matrix, d: &Matrix, omega: f64) -> 
             .max_by(|&x, &y| t[x][k].norm().total_cmp(&t[y][k].norm()))
             .unwrap();
         t.swap(k, p);
-        for i in k + 1..n {
-            let f = t[i][k] / t[k][k];
-            for j in k..n + m {
-                let v = t[k][j];
-                t[i][j] -= f * v;
+        let (top, bottom) = t.split_at_mut(k + 1);
+        let pivot = &top[k];
+        for row in bottom {
+            let f = row[k] / pivot[k];
+            for (dst, &v) in row[k..].iter_mut().zip(&pivot[k..]) {
+                *dst -= f * v;
             }
         }
     }

@@ -227,21 +227,24 @@ fn size_mismatches_are_typed_errors() {
     expect_incompatible(Partition::of(&p, 1, 4), "ncon > inputs");
 }
 
+/// `(A, B, C, D, the bad matrix, its expected shape, its found shape)`.
+type Case = (
+    Matrix,
+    Matrix,
+    Matrix,
+    Matrix,
+    &'static str,
+    (usize, usize),
+    (usize, usize),
+);
+
 #[test]
 fn shape_errors_name_the_matrix_and_shapes() {
     let a = Matrix::zeros(2, 2);
     let ok_b = Matrix::zeros(2, 1);
     let ok_c = Matrix::zeros(1, 2);
     let ok_d = Matrix::zeros(1, 1);
-    let cases: [(
-        Matrix,
-        Matrix,
-        Matrix,
-        Matrix,
-        &str,
-        (usize, usize),
-        (usize, usize),
-    ); 4] = [
+    let cases: [Case; 4] = [
         (
             Matrix::zeros(2, 3),
             ok_b.clone(),

@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 use lti::StateSpace;
 use serde::Deserialize;
 
-use crate::error::{Position, SynthError};
+use crate::error::{Position, ShapeMismatch, SynthError};
 use crate::hinf::HinfOptions;
 use crate::matrix_rows::MatrixRows;
 use crate::mbpd::MbPdSpec;
@@ -126,20 +126,18 @@ impl Design {
         let m = g.b.ncols();
         let p = g.c.nrows();
         let check =
-            |field: &str, mat: &MatrixRows, rows: usize, cols: usize, hint: &str| -> Result<(), SynthError> {
+            |field: &'static str, mat: &MatrixRows, rows: usize, cols: usize, hint: &'static str| -> Result<(), SynthError> {
                 let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
                 if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
-                    return Err(SynthError::Shape {
-                        path: self.path.clone(),
-                        position: locate_field(&self.source, field),
-                        field: format!("plant.{field}"),
-                        matrix: field.to_uppercase(),
-                        expected_rows: rows,
-                        expected_cols: cols,
-                        found_rows: mat.nrows(),
-                        found_cols: mat.ncols(),
-                        hint: hint.into(),
-                    });
+                    return Err(SynthError::Shape(Box::new(ShapeMismatch {
+                    path: self.path.clone(),
+                    position: locate_field(&self.source, field),
+                    field: format!("plant.{field}"),
+                    matrix: matrix_name(field),
+                    expected: (rows, cols),
+                    found: (mat.nrows(), mat.ncols()),
+                    hint,
+                })));
                 }
                 Ok(())
             };
@@ -210,6 +208,16 @@ impl Design {
             "sha256:{}",
             digest.iter().map(|b| format!("{b:02x}")).collect::<String>()
         ))
+    }
+}
+
+/// The matrix a field of a `StateSpace` plant holds.
+fn matrix_name(field: &str) -> &'static str {
+    match field {
+        "a" => "A",
+        "b" => "B",
+        "c" => "C",
+        _ => "D",
     }
 }
 

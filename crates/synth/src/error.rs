@@ -43,27 +43,8 @@ pub enum SynthError {
         message: String,
     },
     /// A matrix does not have the shape its role requires.
-    #[error("{}{}: field `{field}`: matrix {matrix} is {found_rows}×{found_cols}, expected {expected_rows}×{expected_cols} ({hint})", path.display(), position.map(|p| format!(":{p}")).unwrap_or_default())]
-    Shape {
-        /// The file.
-        path: PathBuf,
-        /// Where the field starts, when it can be found.
-        position: Option<Position>,
-        /// The field (e.g. `plant.b`).
-        field: String,
-        /// The matrix name (e.g. `B`).
-        matrix: String,
-        /// Expected rows.
-        expected_rows: usize,
-        /// Expected columns.
-        expected_cols: usize,
-        /// Found rows.
-        found_rows: usize,
-        /// Found columns.
-        found_cols: usize,
-        /// What sets the expected shape.
-        hint: String,
-    },
+    #[error("{0}")]
+    Shape(Box<ShapeMismatch>),
     /// A value is out of its allowed range.
     #[error("{}{}: field `{field}`: {message}", path.display(), position.map(|p| format!(":{p}")).unwrap_or_default())]
     Invalid {
@@ -100,4 +81,37 @@ pub enum SynthError {
         /// Why.
         source: HinfError,
     },
+}
+
+/// A matrix whose shape does not fit its role in a design file.
+#[derive(Debug)]
+pub struct ShapeMismatch {
+    /// The file.
+    pub path: PathBuf,
+    /// Where the field starts, when it can be found.
+    pub position: Option<Position>,
+    /// The field (e.g. `plant.b`).
+    pub field: String,
+    /// The matrix name (e.g. `B`).
+    pub matrix: &'static str,
+    /// Expected (rows, columns).
+    pub expected: (usize, usize),
+    /// Found (rows, columns).
+    pub found: (usize, usize),
+    /// What sets the expected shape.
+    pub hint: &'static str,
+}
+
+impl std::fmt::Display for ShapeMismatch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.path.display())?;
+        if let Some(p) = self.position {
+            write!(f, ":{p}")?;
+        }
+        write!(
+            f,
+            ": field `{}`: matrix {} is {}×{}, expected {}×{} ({})",
+            self.field, self.matrix, self.found.0, self.found.1, self.expected.0, self.expected.1, self.hint
+        )
+    }
 }

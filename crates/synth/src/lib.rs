@@ -6,6 +6,9 @@
 //! - [`controller_file`]: controller files and their certificates;
 //! - [`pipeline`]: design → controller file.
 
+// Checks are written `!(x < limit)` on purpose: a NaN must fail them.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod controller_file;
 pub mod design;
 mod error;
@@ -18,4 +21,4 @@ pub mod pipeline;
 pub mod riccati;
 pub mod weights;
 
-pub use error::{Position, SynthError};
+pub use error::{Position, ShapeMismatch, SynthError};

@@ -62,13 +62,9 @@ fn double_integrator_lqr_closed_form() {
     let sol = care(a.as_ref(), r.as_ref(), q.as_ref()).unwrap();
     let s3 = 3f64.sqrt();
     let want = [[s3, 1.0], [1.0, s3]];
-    for i in 0..2 {
-        for j in 0..2 {
-            assert!(
-                (sol.x[(i, j)] - want[i][j]).abs() < 1e-12,
-                "X[{i}{j}] = {}",
-                sol.x[(i, j)]
-            );
+    for (i, row) in want.iter().enumerate() {
+        for (j, w) in row.iter().enumerate() {
+            assert!((sol.x[(i, j)] - w).abs() < 1e-12, "X[{i}{j}] = {}", sol.x[(i, j)]);
         }
     }
     // A + RX = [0 1; −1 −√3]: eigenvalues (−√3 ± j)/2, abscissa −√3/2.
