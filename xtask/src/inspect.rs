@@ -73,6 +73,7 @@ fn to_json(file: &ControllerFile) -> Value {
         v["zeta"] = json!(d.zeta);
         v["bandwidth_ratio"] = json!(d.bandwidth_ratio);
         v["model_coriolis"] = json!(d.model_coriolis);
+        v["space"] = serde_json::to_value(d.space).unwrap_or(Value::Null);
         v["notes"] = json!(d.notes);
         v["model"] = serde_json::to_value(&m.model).unwrap_or(Value::Null);
     }
@@ -216,16 +217,22 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
     let design = Design::load(&args.file)?;
     println!("design       {}", design.file.name);
     let PlantSpec::MbPdHinf(spec) = &design.file.plant else {
-        println!("kind         {}", match design.file.plant {
-            PlantSpec::StateSpace(_) => "generalized plant (StateSpace)",
-            PlantSpec::MbPd(_) => "MB-PD (no weights)",
-            PlantSpec::MbPdHinf(_) => unreachable!(),
-        });
+        println!(
+            "kind         {}",
+            match design.file.plant {
+                PlantSpec::StateSpace(_) => "generalized plant (StateSpace)",
+                PlantSpec::MbPd(_) => "MB-PD (no weights)",
+                PlantSpec::MbPdHinf(_) => unreachable!(),
+            }
+        );
         return Ok(());
     };
     println!("kind         MB-PD/H∞");
     let model = synth::physical::PlantDescription::load_for_design(&design.path, &spec.mbpd.physical)?;
-    let weights = spec.weights.check(model.joints()).with_context(|| format!("weights of {}", args.file.display()))?;
+    let weights = spec
+        .weights
+        .check(model.joints())
+        .with_context(|| format!("weights of {}", args.file.display()))?;
     for w in [&weights.w_u, &weights.w_e, &weights.w_d, &weights.w_n] {
         let r = w.realization();
         println!(

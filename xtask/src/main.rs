@@ -4,8 +4,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod evaluate;
 mod inspect;
 mod model;
+mod simulate;
 mod synth_cmd;
 
 #[derive(Parser)]
@@ -23,6 +25,10 @@ enum Command {
     Inspect(inspect::Args),
     /// Evaluate the reduced joint-space model (1) at one state: H, c_h, g_h, theta0_dot.
     Model(model::Args),
+    /// One closed-loop run of a controller on the scenario, written as CSV.
+    Simulate(simulate::Args),
+    /// The trade-off study over the scenario's designs: tables, report, plots.
+    Evaluate(evaluate::Args),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +38,8 @@ fn main() -> ExitCode {
         Command::Synth(args) => synth_cmd::run(args),
         Command::Inspect(args) => inspect::run(args),
         Command::Model(args) => model::run(args),
+        Command::Simulate(args) => simulate::run(args),
+        Command::Evaluate(args) => evaluate::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -85,7 +85,13 @@ impl DiscreteStateSpace {
 
     /// Transfer matrix `C (zI − A)⁻¹ B + D` at a complex point `z` (not a pole).
     pub fn transfer_at(&self, z: c64) -> Result<faer::Mat<c64>, LtiError> {
-        linalg::transfer_at(self.a.as_ref(), self.b.as_ref(), self.c.as_ref(), self.d.as_ref(), z)
+        linalg::transfer_at(
+            self.a.as_ref(),
+            self.b.as_ref(),
+            self.c.as_ref(),
+            self.d.as_ref(),
+            z,
+        )
     }
 
     /// Frequency response `G_d(e^{jωT})` at `ω` (rad/s).
@@ -120,8 +126,12 @@ pub fn zoh(sys: &StateSpace, dt: f64) -> Result<DiscreteStateSpace, DiscretizeEr
     check_dt(dt)?;
     let (n, m) = (sys.nstates(), sys.ninputs());
     let mut aug = Matrix::zeros(n + m, n + m);
-    aug.as_mut().submatrix_mut(0, 0, n, n).copy_from(sys.a() * faer::Scale(dt));
-    aug.as_mut().submatrix_mut(0, n, n, m).copy_from(sys.b() * faer::Scale(dt));
+    aug.as_mut()
+        .submatrix_mut(0, 0, n, n)
+        .copy_from(sys.a() * faer::Scale(dt));
+    aug.as_mut()
+        .submatrix_mut(0, n, n, m)
+        .copy_from(sys.b() * faer::Scale(dt));
     let e = expm(aug.as_ref())?;
     Ok(DiscreteStateSpace {
         a: e.as_ref().submatrix(0, 0, n, n).to_owned(),

@@ -48,7 +48,10 @@ impl Default for HinfNormOptions {
 pub struct HinfNorm {
     /// A value of `σ̄(G(jω))` actually attained (a lower bound of the norm).
     pub value: f64,
-    /// An upper bound: the last level at which `M(γ)` had no imaginary eigenvalue.
+    /// The last level at which `M(γ)` showed no imaginary eigenvalue in double precision: an
+    /// upper bound in exact arithmetic. Rounding can hide a crossing of an ill-conditioned
+    /// peak, so where a proof is needed, confirm it by a second route (the bounded-real
+    /// lemma, `synth::riccati::bounded_real`).
     pub upper: f64,
     /// The frequency (rad/s) at which `value` is attained (`f64::INFINITY` for `σ̄(D)`).
     pub peak_frequency: f64,

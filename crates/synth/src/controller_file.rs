@@ -126,23 +126,8 @@ impl Realization {
     }
 }
 
-/// A generalized plant with its partition.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PartitionedPlant {
-    /// `A`.
-    pub a: MatrixRows,
-    /// `B = [B1 B2]`.
-    pub b: MatrixRows,
-    /// `C = [C1; C2]`.
-    pub c: MatrixRows,
-    /// `D`.
-    pub d: MatrixRows,
-    /// Number of measurements.
-    pub nmeas: usize,
-    /// Number of controls.
-    pub ncon: usize,
-}
+/// A generalized plant with its partition, as in a `StateSpace` design file.
+pub use crate::design::GeneralizedPlant as PartitionedPlant;
 
 impl PartitionedPlant {
     /// Copy of a plant.

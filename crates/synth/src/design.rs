@@ -21,7 +21,7 @@
 use std::path::{Path, PathBuf};
 
 use lti::StateSpace;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::error::{Position, ShapeMismatch, SynthError};
 use crate::hinf::HinfOptions;
@@ -55,7 +55,7 @@ pub enum PlantSpec {
 }
 
 /// A generalized plant `P = (A, B, C, D)` with its partition.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GeneralizedPlant {
     /// `A` (n×n).
@@ -125,11 +125,15 @@ impl Design {
         let n = g.a.nrows();
         let m = g.b.ncols();
         let p = g.c.nrows();
-        let check =
-            |field: &'static str, mat: &MatrixRows, rows: usize, cols: usize, hint: &'static str| -> Result<(), SynthError> {
-                let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
-                if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
-                    return Err(SynthError::Shape(Box::new(ShapeMismatch {
+        let check = |field: &'static str,
+                     mat: &MatrixRows,
+                     rows: usize,
+                     cols: usize,
+                     hint: &'static str|
+         -> Result<(), SynthError> {
+            let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
+            if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
+                return Err(SynthError::Shape(Box::new(ShapeMismatch {
                     path: self.path.clone(),
                     position: locate_field(&self.source, field),
                     field: format!("plant.{field}"),
@@ -138,9 +142,9 @@ impl Design {
                     found: (mat.nrows(), mat.ncols()),
                     hint,
                 })));
-                }
-                Ok(())
-            };
+            }
+            Ok(())
+        };
         check("a", &g.a, n, n, "A must be square")?;
         check("b", &g.b, n, m, "B has one row per state, as many as A")?;
         check("c", &g.c, p, n, "C has one column per state, as many as A")?;

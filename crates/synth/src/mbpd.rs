@@ -3,6 +3,14 @@
 //!
 //! (11) with Table II gives ω_panel ≈ 3.70 rad/s, not the 0.0917 rad/s printed in (42); the
 //! design carries the computed value and a note. ω_res (43) is the slosh frequency either way.
+//!
+//! The rules hold in either [`ControlSpace`]: Sections III.1–III.2 state that the Cartesian
+//! design "is similar to that of the Joint Space control considering the Cartesian Space
+//! dynamics, i.e., (2), instead of Joint Space dynamics, i.e., (1)". The frequencies (9)–(11)
+//! are properties of the flexible appendages, not of the coordinates, so (6) gives the same
+//! `K_P`, `K_D` with one entry per controlled coordinate; in Cartesian space those are the
+//! N = 2 components of the planar end-effector position, and the error of (7), (13)–(18) is
+//! `e = r_d − r_E`.
 
 use std::path::{Path, PathBuf};
 
@@ -35,9 +43,38 @@ pub enum MbPdError {
         /// The given ζ.
         zeta: f64,
     },
+    /// A Cartesian design needs as many joints as end-effector coordinates (two), so that the
+    /// generalized Jacobian J* of `F = J^{-T} τ` (3) is square.
+    #[error(
+        "a Cartesian design controls the 2-D end-effector position through F = J^-T tau (3), which needs \
+         a square generalized Jacobian, i.e. 2 joints; the plant has {joints}"
+    )]
+    CartesianJoints {
+        /// Number of joints of the plant.
+        joints: usize,
+    },
     /// The plant description is invalid or cannot be read.
     #[error(transparent)]
     Physical(#[from] PhysicalError),
+}
+
+/// Number of end-effector coordinates a Cartesian design controls: the planar position.
+pub const CARTESIAN_COORDINATES: usize = 2;
+
+/// The coordinates the MB-PD error is written in.
+///
+/// In [`ControlSpace::Joint`] the law is (4)–(5) on the joint-space dynamics (1), with
+/// `e = q_d − q`. In [`ControlSpace::Cartesian`] it is the same computed-torque law on the
+/// Cartesian-space dynamics (2)–(3), with `e = r_d − r_E` the planar end-effector position
+/// error (N = 2) and `F = J^{-T} τ` through the generalized Jacobian J* of the free-floating
+/// arm. The rules (6), (9)–(11) and the generalized plant (13)–(18) are the same in both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum ControlSpace {
+    /// Joint angles q, dynamics (1) (the paper's Section IV designs).
+    #[default]
+    Joint,
+    /// End-effector position r_E in the inertial plane, dynamics (2)–(3).
+    Cartesian,
 }
 
 /// The MB-PD part of a design file (payload of the `MbPd` plant variant).
@@ -56,6 +93,10 @@ pub struct MbPdSpec {
     /// for MB-PD/H∞ (Section IV.2).
     #[serde(default = "default_model_coriolis")]
     pub model_coriolis: bool,
+    /// The coordinates of the error `e` in (5), (7), (13)–(18); joint space when absent, so
+    /// existing design files keep their meaning.
+    #[serde(default)]
+    pub space: ControlSpace,
 }
 
 fn default_bandwidth_ratio() -> f64 {
@@ -92,6 +133,10 @@ pub struct MbPdDesign {
     pub bandwidth_ratio: f64,
     /// Whether the law evaluates `ĉ_h`.
     pub model_coriolis: bool,
+    /// The coordinates the gains act in: one `K_P`, `K_D` entry per joint (1), or per
+    /// end-effector coordinate (2)–(3). Joint space when absent from a controller file.
+    #[serde(default)]
+    pub space: ControlSpace,
     /// Remarks for the user, such as the disagreement with (42).
     pub notes: Vec<String>,
 }
@@ -145,15 +190,22 @@ impl MbPdSpec {
     }
 
     /// Applies (6), (9)–(11) to the plant description (which is validated first); every joint
-    /// gets the same ω_h and ζ, as in (44)–(45).
+    /// (or, in Cartesian space, every end-effector coordinate) gets the same ω_h and ζ, as in
+    /// (44)–(45). A Cartesian design of a plant without exactly two joints is
+    /// [`MbPdError::CartesianJoints`].
     pub fn design(&self, plant: &PlantDescription) -> Result<MbPdDesign, MbPdError> {
         plant.validate()?;
+        let joints = plant.joints();
+        let n = match self.space {
+            ControlSpace::Joint => joints,
+            ControlSpace::Cartesian if joints == CARTESIAN_COORDINATES => CARTESIAN_COORDINATES,
+            ControlSpace::Cartesian => return Err(MbPdError::CartesianJoints { joints }),
+        };
         let omega_panel = omega_panel(&plant.panel);
         let omega_slosh = omega_slosh(&plant.slosh);
         let omega_res = omega_res(omega_panel, omega_slosh);
         let omega_h = omega_h(omega_res, self.bandwidth_ratio)?;
         let (kp, kd) = pd_gains(omega_h, self.zeta)?;
-        let n = plant.joints();
         let mut notes = vec![format!(
             "omega_panel = {omega_panel:.6} rad/s is computed from (11) with Table II \
              (I = W H^3/12, sigma = rho W H); the paper prints {PAPER_OMEGA_PANEL} rad/s in (42), \
@@ -168,6 +220,15 @@ impl MbPdSpec {
         if !self.model_coriolis {
             notes.push("c_h is not modelled: the law uses c_h = 0 (Section IV.2)".to_string());
         }
+        if self.space == ControlSpace::Cartesian {
+            notes.push(
+                "Cartesian space: K_P, K_D act on the end-effector position error e = r_d - r_E \
+                 (x, y in the inertial plane); the law is the computed torque on (2)-(3) through \
+                 the generalized Jacobian J*, and (6), (9)-(11) and the generalized plant (13)-(18) \
+                 are the same as in joint space (Sections III.1-III.2)"
+                    .to_string(),
+            );
+        }
         Ok(MbPdDesign {
             kp: vec![kp; n],
             kd: vec![kd; n],
@@ -178,6 +239,7 @@ impl MbPdSpec {
             zeta: self.zeta,
             bandwidth_ratio: self.bandwidth_ratio,
             model_coriolis: self.model_coriolis,
+            space: self.space,
             notes,
         })
     }

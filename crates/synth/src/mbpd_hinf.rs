@@ -16,6 +16,11 @@
 //!
 //! This is the `hinfsyn(P, nmeas, ncon)` partition: the last `ncon = N` inputs are the
 //! controls, the last `nmeas = 2N` outputs the measurements (4 and 2 for the paper's arm).
+//!
+//! A design with `space: Cartesian` ([`crate::mbpd::ControlSpace`]) assembles the same plant:
+//! (13)–(18) hold with `e = r_d − r_E`, the planar end-effector position error (N = 2, equal
+//! to the number of joints), since the Cartesian law cancels (2)–(3) the way (12) cancels (1)
+//! and leaves `ë + K_D ė + K_P e = u∞` in end-effector coordinates.
 
 use lti::linalg::eye;
 use lti::{LtiError, Matrix, StateSpace};

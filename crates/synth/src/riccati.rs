@@ -246,10 +246,11 @@ fn matrix_sign(h: MatRef<'_, f64>) -> Option<(Matrix, usize)> {
         if change <= 1e-13 * (m as f64).sqrt() || (change <= 1e-6 && change > 0.5 * previous) {
             return Some((z, it));
         }
-        if it >= 24 && change > 1e-2 {
+        if it >= 24 && change > 1e-2 && change > 0.9 * previous {
             // Scaled Newton reaches the quadratic phase in about log₂(1/δ) steps for
-            // eigenvalues at relative distance δ from the axis; still wandering after 24 means
-            // eigenvalues on (or within 1e-7 of) the imaginary axis.
+            // eigenvalues at relative distance δ from the axis; still wandering (not shrinking)
+            // after 24 means eigenvalues on (or within 1e-7 of) the imaginary axis. Steady
+            // shrinking is the slow phase of very small eigenvalues: let it run.
             return None;
         }
         previous = change;

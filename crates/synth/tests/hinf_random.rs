@@ -63,14 +63,14 @@ fn random_problem(seed: u64) -> Problem {
     for k in 0..nmeas {
         d[(nz + k, nw - nmeas + k)] += 1.0;
     }
-    if seed % 3 == 0 {
+    if seed.is_multiple_of(3) {
         for i in 0..nz {
             for j in 0..nw {
                 d[(i, j)] = 0.0;
             }
         }
     }
-    if seed % 2 == 0 {
+    if seed.is_multiple_of(2) {
         for i in nz..nz + nmeas {
             for j in nw..nw + ncon {
                 d[(i, j)] = 0.0;

@@ -14,13 +14,18 @@ use synth::physical::PlantDescription;
 fn paper_design() -> (Design, Box<MbPdHinfSpec>, PlantDescription) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/mbpd_hinf.ron");
     let design = Design::load(&path).unwrap();
-    let PlantSpec::MbPdHinf(spec) = design.file.plant.clone() else { panic!("not an MbPdHinf design") };
+    let PlantSpec::MbPdHinf(spec) = design.file.plant.clone() else {
+        panic!("not an MbPdHinf design")
+    };
     let model = PlantDescription::load_for_design(&path, &spec.mbpd.physical).unwrap();
     (design, spec, model)
 }
 
 fn gamma_opt(plant: &StateSpace, nmeas: usize, ncon: usize) -> f64 {
-    let options = HinfOptions { gamma_rel_tol: 1e-10, ..Default::default() };
+    let options = HinfOptions {
+        gamma_rel_tol: 1e-10,
+        ..Default::default()
+    };
     let d = synthesize(plant, nmeas, ncon, &options).unwrap();
     assert!(d.certificate.closed_loop_abscissa < 0.0);
     assert!(d.certificate.norm_over_gamma <= 1.0 + 1e-6);
@@ -29,7 +34,10 @@ fn gamma_opt(plant: &StateSpace, nmeas: usize, ncon: usize) -> f64 {
 
 fn assert_same(reference: f64, other: f64, what: &str) {
     let rel = (other / reference - 1.0).abs();
-    assert!(rel <= 1e-8, "{what}: γ_opt {other} vs {reference} (relative {rel:.2e})");
+    assert!(
+        rel <= 1e-8,
+        "{what}: γ_opt {other} vs {reference} (relative {rel:.2e})"
+    );
 }
 
 #[test]
@@ -44,15 +52,38 @@ fn paper_plant_gamma_opt_is_invariant() {
     let perm: Vec<usize> = (0..n).map(|k| (k * 5 + 3) % n).collect();
     let mut sorted = perm.clone();
     sorted.sort_unstable();
-    assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "14 and 5 are coprime: a permutation");
+    assert_eq!(
+        sorted,
+        (0..n).collect::<Vec<_>>(),
+        "14 and 5 are coprime: a permutation"
+    );
     let t = Matrix::from_fn(n, n, |i, j| if perm[j] == i { 1.0 } else { 0.0 });
-    assert_same(reference, gamma_opt(&g.plant.similarity(&t).unwrap(), g.nmeas, g.ncon), "states permuted");
+    assert_same(
+        reference,
+        gamma_opt(&g.plant.similarity(&t).unwrap(), g.nmeas, g.ncon),
+        "states permuted",
+    );
 
     // Controls scaled by 7, measurements by 1/3 (u = 7 ũ, ỹ = y/3): the controller absorbs both.
     let (nin, nout) = (g.plant.ninputs(), g.plant.noutputs());
-    let input = Matrix::from_fn(nin, nin, |i, j| if i != j { 0.0 } else if i >= nin - g.ncon { 7.0 } else { 1.0 });
-    let output =
-        Matrix::from_fn(nout, nout, |i, j| if i != j { 0.0 } else if i >= nout - g.nmeas { 1.0 / 3.0 } else { 1.0 });
+    let input = Matrix::from_fn(nin, nin, |i, j| {
+        if i != j {
+            0.0
+        } else if i >= nin - g.ncon {
+            7.0
+        } else {
+            1.0
+        }
+    });
+    let output = Matrix::from_fn(nout, nout, |i, j| {
+        if i != j {
+            0.0
+        } else if i >= nout - g.nmeas {
+            1.0 / 3.0
+        } else {
+            1.0
+        }
+    });
     let scaled = StateSpace::new(
         g.plant.a().clone(),
         g.plant.b() * &input,
@@ -67,7 +98,9 @@ fn paper_plant_gamma_opt_is_invariant() {
 fn weights_written_differently_give_the_same_gamma_opt() {
     let (design, _, model) = paper_design();
     let reference = {
-        let PlantSpec::MbPdHinf(spec) = &design.file.plant else { unreachable!() };
+        let PlantSpec::MbPdHinf(spec) = &design.file.plant else {
+            unreachable!()
+        };
         let g = spec.design(&model).unwrap().generalized;
         gamma_opt(&g.plant, g.nmeas, g.ncon)
     };
@@ -92,10 +125,19 @@ fn weights_written_differently_give_the_same_gamma_opt() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("mbpd_hinf.ron");
     std::fs::write(&path, rewritten).unwrap();
-    std::fs::copy(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/plant.ron"), dir.path().join("plant.ron"))
-        .unwrap();
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/plant.ron"),
+        dir.path().join("plant.ron"),
+    )
+    .unwrap();
     let other = Design::load(&path).unwrap();
-    let PlantSpec::MbPdHinf(spec) = &other.file.plant else { unreachable!() };
+    let PlantSpec::MbPdHinf(spec) = &other.file.plant else {
+        unreachable!()
+    };
     let g = spec.design(&model).unwrap().generalized;
-    assert_same(reference, gamma_opt(&g.plant, g.nmeas, g.ncon), "weights rewritten");
+    assert_same(
+        reference,
+        gamma_opt(&g.plant, g.nmeas, g.ncon),
+        "weights rewritten",
+    );
 }

@@ -186,7 +186,7 @@ pub enum HinfError {
     },
     /// No controller passed its certificate.
     #[error(
-        "no controller passed its certificate (γ_opt = {gamma_opt:.6e}; last try at γ = {gamma:.6e}: {reason})"
+        "no controller passed its certificate (γ_opt = {gamma_opt:.6e}; last try at γ = {gamma:.6e}: {reason}); a larger gamma_backoff or max_raises may help, and so may rescaling the weights (see `inspect DESIGN.ron`)"
     )]
     Certificate {
         /// γ_opt.
@@ -288,6 +288,13 @@ fn validate(o: &HinfOptions) -> Result<(), HinfError> {
     positive("gamma_rel_tol", o.gamma_rel_tol, 1.0)?;
     positive("gamma_backoff", o.gamma_backoff, 10.0)?;
     positive("norm_rel_tol", o.norm_rel_tol, 1e-3)?;
+    if o.max_raises > 40 {
+        return Err(HinfError::BadOption {
+            name: "max_raises",
+            value: f64::from(o.max_raises),
+            why: "must be at most 40 (the back-off doubles at each raise)",
+        });
+    }
     if o.gamma_rel_tol < 1e-14 {
         return Err(HinfError::BadOption {
             name: "gamma_rel_tol",
@@ -416,8 +423,10 @@ fn search_gamma_opt(
         let next = match (below, f_hi) {
             (Some((gl, fl)), Some(fh)) if since_halving < 6 && fl > 0.0 && fh < 0.0 => {
                 let t = fl / (fl - fh);
-                let inset = 0.5 * rel_tol * hi;
-                (gl.ln() + t * (hi / gl).ln()).exp().clamp(lo + inset, hi - inset)
+                let inset = 0.5 * rel_tol;
+                (gl.ln() + t * (hi / gl).ln())
+                    .exp()
+                    .clamp(lo * (1.0 + inset), hi * (1.0 - inset))
             }
             // A lower end from the coupling bound is worth testing when there is nothing to
             // interpolate with: below a coupling-limited optimum it yields a margin.

@@ -2,17 +2,11 @@
 //! stderr, a non-zero exit without a panic, and leaves no controller file (nor a temporary one)
 //! in the output directory; the issue's example design goes through `synth` and `inspect`.
 //!
-//! How the binary is run: the test builds it once with `cargo build --release -p xtask
-//! --message-format=json` (the same build as `cargo xtask …`, so it is usually up to date
-//! already and costs nothing) and takes the executable's path from cargo's own artifact
-//! message. That is independent of `CARGO_TARGET_DIR`, `--target` and build-directory settings,
-//! and the tests then run the binary directly, without cargo's overhead or its lock per call.
-//! `cargo run` per call was rejected: it takes the build lock each time and mixes cargo's own
-//! diagnostics into stderr.
+//! The binary is the one cargo builds for this package's integration tests
+//! (`CARGO_BIN_EXE_xtask`), run directly, without cargo's overhead or its lock per call.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
-use std::sync::OnceLock;
 
 use serde_json::Value;
 
@@ -30,41 +24,8 @@ const EXAMPLE: &str = r#"(
 )
 "#;
 
-fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
 fn xtask() -> &'static Path {
-    static BIN: OnceLock<PathBuf> = OnceLock::new();
-    BIN.get_or_init(|| {
-        let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-        let out = Command::new(cargo)
-            .current_dir(workspace_root())
-            .args([
-                "build",
-                "--release",
-                "--quiet",
-                "-p",
-                "xtask",
-                "--message-format=json",
-            ])
-            .output()
-            .expect("running cargo build");
-        assert!(
-            out.status.success(),
-            "building xtask failed:\n{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        String::from_utf8_lossy(&out.stdout)
-            .lines()
-            .filter_map(|l| serde_json::from_str::<Value>(l).ok())
-            .filter(|m| m["reason"] == "compiler-artifact" && m["target"]["name"] == "xtask")
-            .find_map(|m| m["executable"].as_str().map(PathBuf::from))
-            .expect("cargo reported no xtask executable")
-    })
+    Path::new(env!("CARGO_BIN_EXE_xtask"))
 }
 
 fn run(args: &[&str], cwd: &Path) -> Output {
@@ -590,8 +551,12 @@ fn inspect_errors_are_clean() {
         "malformed controller file",
     );
     assert!(s.contains("bad.controller.ron:1:"), "{s}");
-    // A design file is not a controller file.
-    let design = dir.path().join("example.ron");
-    std::fs::write(&design, EXAMPLE).unwrap();
-    check(&["inspect", design.to_str().unwrap()], "design given to inspect");
+    // RON that is neither a controller file nor a design file (inspect reads both).
+    let other = dir.path().join("other.ron");
+    std::fs::write(&other, "(colour: \"blue\")").unwrap();
+    let s = check(
+        &["inspect", other.to_str().unwrap()],
+        "unrelated RON given to inspect",
+    );
+    assert!(s.contains("other.ron"), "{s}");
 }

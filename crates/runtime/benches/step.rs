@@ -1,0 +1,66 @@
+//! Per-sample cost of `ControlLaw::step` for MB-PD and for MB-PD/H∞ with a random stable
+//! 14-state controller (the paper's order), discretised at 1 kHz.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use ffsms::{Parameters, ReducedModel};
+use lti::{Matrix, StateSpace};
+use nalgebra::Vector2;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use runtime::{
+    ControlLaw, CoriolisTerm, Discretisation, JointMeasurement, JointReference, MbPdHinfLaw, MbPdLaw,
+    NominalModel, PdGains,
+};
+use std::hint::black_box;
+
+/// Upper triangular A with poles spread from −0.05 to −216 rad/s, random B, C, D.
+fn random_controller(n: usize) -> StateSpace {
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    let pole = |i: usize| -0.05 * (216.0f64 / 0.05).powf(i as f64 / (n - 1) as f64);
+    let a = Matrix::from_fn(n, n, |i, j| match i.cmp(&j) {
+        std::cmp::Ordering::Equal => pole(i),
+        std::cmp::Ordering::Less => rng.random_range(-1.0..1.0),
+        std::cmp::Ordering::Greater => 0.0,
+    });
+    let b = Matrix::from_fn(n, 4, |_, _| rng.random_range(-1.0..1.0));
+    let c = Matrix::from_fn(2, n, |_, _| rng.random_range(-1.0..1.0));
+    let d = Matrix::from_fn(2, 4, |_, _| rng.random_range(-0.1..0.1));
+    StateSpace::new(a, b, c, d).unwrap()
+}
+
+fn signals() -> (JointMeasurement, JointReference) {
+    let m = JointMeasurement {
+        q: Vector2::new(-0.26, 1.05),
+        qd: Vector2::new(0.01, -0.02),
+    };
+    let r = JointReference {
+        q: Vector2::new(-0.25, 1.06),
+        qd: Vector2::new(0.012, -0.018),
+        qdd: Vector2::new(1e-4, 2e-4),
+    };
+    (m, r)
+}
+
+fn step(c: &mut Criterion) {
+    let reduced = ReducedModel::new(&Parameters::nominal()).unwrap();
+    let gains = PdGains::new(&[0.002, 0.002], &[0.0906, 0.0906]).unwrap();
+    let (m, r) = signals();
+
+    let mut mbpd = MbPdLaw::new(
+        gains,
+        NominalModel::new(reduced, 25.0, CoriolisTerm::Included).unwrap(),
+    );
+    c.bench_function("mbpd_step", |b| {
+        b.iter(|| mbpd.step(black_box(&m), black_box(&r)))
+    });
+
+    let omitted = NominalModel::new(reduced, 25.0, CoriolisTerm::Omitted).unwrap();
+    let k = random_controller(14);
+    let mut hinf = MbPdHinfLaw::new(gains, omitted, &k, 1e-3, Discretisation::Tustin).unwrap();
+    c.bench_function("mbpd_hinf_step_14_states", |b| {
+        b.iter(|| hinf.step(black_box(&m), black_box(&r)))
+    });
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);

@@ -1,0 +1,37 @@
+//! The control laws as they would run on board, for the planar two-joint arm of the paper.
+//!
+//! * [`MbPdLaw`]: the model-based PD (computed-torque) law (4)–(5).
+//! * [`MbPdHinfLaw`]: the MB-PD law with the H∞ term (12), the continuous H∞ controller
+//!   discretised at the control period ([`Discretisation`], Tustin by default).
+//! * [`CartesianMbPdLaw`], [`CartesianMbPdHinfLaw`]: the same laws with the error in
+//!   end-effector coordinates, through the Cartesian form (2)–(3) and the generalized
+//!   Jacobian; their own `step` returns [`SingularJacobian`] near singularities.
+//!
+//! Each law implements [`ControlLaw`]: at every sample, [`ControlLaw::step`] turns the joint
+//! measurement and the reference into joint torques without allocating. Construction checks
+//! its input and reports problems as [`RuntimeError`]; nothing reachable from input panics.
+//!
+//! The laws take their data as plain numbers (gains, realizations, the nominal
+//! [`ffsms::ReducedModel`]), not as controller files: reading those belongs to the caller,
+//! since this crate must not depend on `synth`. Each law lives in its own module so that the
+//! LPV/H∞ law (34)–(39) slots in beside them.
+
+#![warn(missing_docs)]
+
+mod cartesian;
+mod controller;
+mod error;
+mod law;
+mod mbpd;
+mod mbpd_hinf;
+mod nominal;
+
+pub use cartesian::{
+    CartesianMbPdHinfLaw, CartesianMbPdLaw, CartesianMeasurement, CartesianReference, SingularJacobian,
+};
+pub use controller::{DiscreteController, Discretisation};
+pub use error::RuntimeError;
+pub use law::{ControlLaw, JointMeasurement, JointReference};
+pub use mbpd::MbPdLaw;
+pub use mbpd_hinf::MbPdHinfLaw;
+pub use nominal::{CoriolisTerm, NominalModel, PdGains};

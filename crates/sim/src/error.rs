@@ -1,0 +1,93 @@
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// Errors of the simulator and the study.
+#[derive(Debug, Error)]
+pub enum SimError {
+    /// A file or directory cannot be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A scenario file is not valid RON or has a missing or unknown field.
+    #[error("{path}:{line}:{col}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        col: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A setting parsed but is out of range.
+    #[error("{path}: {field} = {value}: {reason}")]
+    Invalid {
+        /// The file the setting came from (or the command-line option).
+        path: PathBuf,
+        /// The setting.
+        field: String,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        reason: &'static str,
+    },
+    /// The plant description cannot be turned into model parameters.
+    #[error("plant description: {0}")]
+    Plant(String),
+    /// The model rejected a parameter or a state.
+    #[error(transparent)]
+    Model(#[from] ffsms::ModelError),
+    /// Loading, designing or writing a controller failed.
+    #[error(transparent)]
+    Synth(#[from] Box<synth::SynthError>),
+    /// A controller file holds a kind the simulator cannot run.
+    #[error("{name}: controller kind {kind:?} has no on-board law to simulate (MB-PD and MB-PD/H∞ only)")]
+    UnsupportedController {
+        /// The controller's name.
+        name: String,
+        /// Its kind.
+        kind: &'static str,
+    },
+    /// A controller file's law cannot be built.
+    #[error("{name}: cannot build the control law: {message}")]
+    Law {
+        /// The controller's name.
+        name: String,
+        /// Why.
+        message: String,
+    },
+    /// The closed loop diverged (a non-finite state).
+    #[error("{name}: the closed loop diverged at t = {t} s")]
+    Diverged {
+        /// The controller's name.
+        name: String,
+        /// When.
+        t: f64,
+    },
+    /// A plot could not be drawn.
+    #[error("plot {path}: {message}")]
+    Plot {
+        /// The SVG file.
+        path: PathBuf,
+        /// The drawing error.
+        message: String,
+    },
+}
+
+impl From<synth::SynthError> for SimError {
+    fn from(e: synth::SynthError) -> Self {
+        Self::Synth(Box::new(e))
+    }
+}
+
+/// `SimError::Io` for `path`, for `map_err`.
+pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> SimError {
+    let path = path.into();
+    move |source| SimError::Io { path, source }
+}

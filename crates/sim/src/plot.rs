@@ -1,0 +1,173 @@
+//! SVG plots of a study, like the paper's Fig. 3a (desired and actual joint angles), Fig. 3b
+//! (torques) and Fig. 4 (errors), plus the base attitude and the panel and slosh motion.
+//! Every figure has two panels (joint 1 and joint 2, or panel and slosh), one line per
+//! controller (and the reference where there is one).
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::SimError;
+use crate::record::{Record, Row};
+
+/// One line of a panel.
+struct Series {
+    label: String,
+    points: Vec<(f64, f64)>,
+    color: RGBColor,
+}
+
+/// One panel of a figure.
+struct Panel {
+    y_label: String,
+    series: Vec<Series>,
+}
+
+const COLORS: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
+fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), SimError> {
+    let fail = |e: &dyn std::fmt::Display| SimError::Plot {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let root = SVGBackend::new(path, (900, 700)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| fail(&e))?;
+    let root = root.titled(title, ("sans-serif", 20)).map_err(|e| fail(&e))?;
+    for (area, panel) in root.split_evenly((panels.len(), 1)).iter().zip(panels) {
+        let all = panel.series.iter().flat_map(|s| s.points.iter());
+        let (mut x0, mut x1, mut y0, mut y1) =
+            (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for &(x, y) in all {
+            (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+        }
+        if !(x0.is_finite() && y0.is_finite()) {
+            (x0, x1, y0, y1) = (0.0, 1.0, -1.0, 1.0);
+        }
+        let pad = ((y1 - y0) * 0.05).max(1e-12 * y1.abs().max(1.0));
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1.max(x0 + 1e-9), (y0 - pad)..(y1 + pad))
+            .map_err(|e| fail(&e))?;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc(panel.y_label.as_str())
+            .y_label_formatter(&|v| format!("{v:.3e}"))
+            .draw()
+            .map_err(|e| fail(&e))?;
+        for s in &panel.series {
+            let color = s.color;
+            chart
+                .draw_series(LineSeries::new(s.points.iter().copied(), color.stroke_width(2)))
+                .map_err(|e| fail(&e))?
+                .label(s.label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| fail(&e))?;
+    }
+    root.present().map_err(|e| fail(&e))?;
+    Ok(())
+}
+
+fn series(record: &Record, label: String, color: RGBColor, f: impl Fn(&Row) -> f64) -> Series {
+    Series {
+        label,
+        points: record.rows.iter().map(|r| (r.t, f(r))).collect(),
+        color,
+    }
+}
+
+fn per_controller(records: &[&Record], what: &str, f: impl Fn(&Row) -> f64 + Copy) -> Vec<Series> {
+    records
+        .iter()
+        .enumerate()
+        .map(|(i, r)| series(r, format!("{} {what}", r.name), COLORS[(i + 1) % COLORS.len()], f))
+        .collect()
+}
+
+/// Writes `fig3a_joint_angles.svg`, `fig3b_torques.svg`, `fig4_errors.svg`,
+/// `base_attitude.svg` and `appendages.svg` into `dir`.
+pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
+    let deg = f64::to_degrees;
+    let joints = |title: &str, file: &str, unit: &str, f: &dyn Fn(&Row, usize) -> f64, reference: bool| {
+        let panels: Vec<Panel> = (0..2)
+            .map(|j| {
+                let mut s = Vec::new();
+                if reference && let Some(first) = records.first() {
+                    s.push(series(first, format!("q{} desired", j + 1), COLORS[0], |r| {
+                        deg(r.q_ref[j])
+                    }));
+                }
+                s.extend(per_controller(records, &format!("joint {}", j + 1), |r| f(r, j)));
+                Panel {
+                    y_label: format!("joint {} ({unit})", j + 1),
+                    series: s,
+                }
+            })
+            .collect();
+        draw(&dir.join(file), title, &panels)
+    };
+    joints(
+        "Fig. 3a: desired and actual joint angles",
+        "fig3a_joint_angles.svg",
+        "deg",
+        &|r, j| deg(r.q[j]),
+        true,
+    )?;
+    joints(
+        "Fig. 3b: joint torques",
+        "fig3b_torques.svg",
+        "N m",
+        &|r, j| r.tau[j],
+        false,
+    )?;
+    joints(
+        "Fig. 4: joint errors q_d - q",
+        "fig4_errors.svg",
+        "deg",
+        &|r, j| deg(r.q_ref[j] - r.q[j]),
+        false,
+    )?;
+    draw(
+        &dir.join("base_attitude.svg"),
+        "Base attitude and rate",
+        &[
+            Panel {
+                y_label: "theta0 (deg)".into(),
+                series: per_controller(records, "theta0", |r| deg(r.theta0)),
+            },
+            Panel {
+                y_label: "theta0 rate (deg/s)".into(),
+                series: per_controller(records, "theta0 rate", |r| deg(r.theta0_dot)),
+            },
+        ],
+    )?;
+    draw(
+        &dir.join("appendages.svg"),
+        "Panel tip deflection and fuel slosh",
+        &[
+            Panel {
+                y_label: "panel tip 2 eta (m)".into(),
+                series: per_controller(records, "panel tip", |r| 2.0 * r.panel_eta),
+            },
+            Panel {
+                y_label: "slosh s (m)".into(),
+                series: per_controller(records, "slosh", |r| r.slosh_s),
+            },
+        ],
+    )
+}

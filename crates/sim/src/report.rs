@@ -1,0 +1,374 @@
+//! The study's report: Table III (computational effort beside the paper's), Table IV (the
+//! four criteria with measured numbers and the ranking they imply), the outcome, and
+//! `reports/<run>/` with `report.md`, one CSV per controller and the SVG plots.
+//!
+//! Runs are numbered: `reports/run-0001`, `run-0002`, … (one more than the highest present).
+//! Everything is written into a temporary directory inside `reports/` first and renamed
+//! into place at the end, so a failed study leaves no partial report.
+
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write as _};
+use std::path::{Path, PathBuf};
+
+use crate::SimError;
+use crate::error::io;
+use crate::plot;
+use crate::study::{ControllerOutcome, Study};
+
+/// The paper's Table III: mean time of one control loop in MATLAB (ms), by law kind.
+pub fn paper_step_time_ms(kind: &str) -> Option<f64> {
+    match kind {
+        "mbpd" => Some(7.25),
+        "mbpd_hinf" => Some(8.92),
+        "lpv_hinf" => Some(8.15),
+        _ => None,
+    }
+}
+
+/// The paper's Table IV marks, by law kind: design complexity, trajectory errors, required
+/// torques, computational effort.
+fn paper_marks(kind: &str) -> [&'static str; 4] {
+    match kind {
+        "mbpd" => ["++", "-", "++", "+++"],
+        "mbpd_hinf" => ["+", "+++", "++", "+"],
+        "lpv_hinf" => ["-", "++", "+", "++"],
+        _ => ["?", "?", "?", "?"],
+    }
+}
+
+/// Table III as markdown.
+pub fn table_iii(study: &Study) -> String {
+    let mut s = String::from(
+        "| controller | paper, MATLAB (ms per loop) | ours: `step` median (µs) | ours: `step` p99 (µs) |\n|---|---|---|---|\n",
+    );
+    for o in &study.outcomes {
+        let paper = paper_step_time_ms(o.record.kind).map_or("-".into(), |v| format!("{v:.2}"));
+        let _ = writeln!(
+            s,
+            "| {} | {paper} | {:.3} | {:.3} |",
+            o.controller.name, o.metrics.step_time_median_us, o.metrics.step_time_p99_us
+        );
+    }
+    s
+}
+
+/// Ranks (1 = best) of `values`, lower is better; equal values share a rank.
+fn ranks(values: &[f64]) -> Vec<usize> {
+    values
+        .iter()
+        .map(|v| 1 + values.iter().filter(|w| *w < v).count())
+        .collect()
+}
+
+/// The ranking marks of one criterion: the best of n controllers gets n `+`, the next n − 1, …
+fn marks(values: &[f64]) -> Vec<usize> {
+    let n = values.len();
+    ranks(values).into_iter().map(|r| n + 1 - r).collect()
+}
+
+/// The per-controller marks for the four criteria of Table IV, from the measured numbers:
+/// design complexity (controllers, LMIs, order, tuning parameters; lexicographic), RMS joint
+/// error, RMS torque and median step time (lower is better each).
+pub fn table_iv_marks(study: &Study) -> Vec<[usize; 4]> {
+    let o = &study.outcomes;
+    let complexity: Vec<f64> = o
+        .iter()
+        .map(|c| {
+            let x = c.controller.complexity;
+            ((x.controllers * 1000 + x.lmis_solved) * 1000 + x.controller_order) as f64 * 1000.0
+                + x.tuning_parameters as f64
+        })
+        .collect();
+    let columns = [
+        marks(&complexity),
+        marks(&o.iter().map(|c| c.metrics.rms_error_rad).collect::<Vec<_>>()),
+        marks(&o.iter().map(|c| c.metrics.rms_torque_nm).collect::<Vec<_>>()),
+        marks(
+            &o.iter()
+                .map(|c| c.metrics.step_time_median_us)
+                .collect::<Vec<_>>(),
+        ),
+    ];
+    (0..o.len())
+        .map(|i| std::array::from_fn(|k| columns[k][i]))
+        .collect()
+}
+
+/// Table IV as markdown: measured numbers, our marks and the paper's.
+pub fn table_iv(study: &Study) -> String {
+    let all_marks = table_iv_marks(study);
+    let plus = |n: usize| "+".repeat(n);
+    let mut s = String::from(
+        "| controller | design complexity (tuning parameters / LMIs / order / controllers) | RMS error (rad) | RMS / peak torque (N m) | roughness (N m/sample) | `step` (µs) | marks: complexity, errors, torques, effort | total | paper's marks |\n|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (o, m) in study.outcomes.iter().zip(&all_marks) {
+        let c = o.controller.complexity;
+        let x = &o.metrics;
+        let _ = writeln!(
+            s,
+            "| {} | {} / {} / {} / {} | {:.3e} | {:.3} / {:.3} | {:.3e} | {:.3} | {} {} {} {} | {} | {} |",
+            o.controller.name,
+            c.tuning_parameters,
+            c.lmis_solved,
+            c.controller_order,
+            c.controllers,
+            x.rms_error_rad,
+            x.rms_torque_nm,
+            x.peak_torque_nm,
+            x.roughness_nm,
+            x.step_time_median_us,
+            plus(m[0]),
+            plus(m[1]),
+            plus(m[2]),
+            plus(m[3]),
+            plus(m.iter().sum()),
+            paper_marks(o.record.kind).join(" "),
+        );
+    }
+    s
+}
+
+fn by_kind<'a>(study: &'a Study, kind: &str) -> Option<&'a ControllerOutcome> {
+    study.outcomes.iter().find(|o| o.record.kind == kind)
+}
+
+/// Relative difference within which two RMS torques count as "similar" (25 %).
+pub const SIMILAR_TORQUE: f64 = 0.25;
+
+/// Whether MB-PD/H∞ tracks better than MB-PD at similar RMS torque in this study, with the
+/// error and torque ratios (MB-PD/H∞ over MB-PD); `None` without both controllers.
+pub fn hinf_tracks_better(study: &Study) -> Option<(bool, f64, f64)> {
+    let (pd, hinf) = (by_kind(study, "mbpd")?, by_kind(study, "mbpd_hinf")?);
+    let error_ratio = hinf.metrics.rms_error_rad / pd.metrics.rms_error_rad;
+    let torque_ratio = hinf.metrics.rms_torque_nm / pd.metrics.rms_torque_nm;
+    let better = error_ratio < 1.0 && (torque_ratio - 1.0).abs() <= SIMILAR_TORQUE;
+    Some((better, error_ratio, torque_ratio))
+}
+
+fn outcome_text(study: &Study) -> String {
+    let Some((better, error_ratio, torque_ratio)) = hinf_tracks_better(study) else {
+        return "The study needs both an MB-PD and an MB-PD/H∞ controller to compare them.\n".into();
+    };
+    let mut s = format!(
+        "MB-PD/H∞ has {error_ratio:.3e} times the RMS joint error of MB-PD at {torque_ratio:.3} times its RMS \
+         torque. "
+    );
+    if better {
+        s.push_str("So MB-PD/H∞ tracks better at similar torque, as the paper reports (Fig. 3, Table IV).\n");
+    } else {
+        s.push_str(&format!(
+            "This does not show the paper's finding that MB-PD/H∞ tracks better at similar torque (here \
+             \"similar\" means within ±{:.0} % RMS torque).\n",
+            SIMILAR_TORQUE * 100.0
+        ));
+    }
+    let (pd, hinf) = (by_kind(study, "mbpd"), by_kind(study, "mbpd_hinf"));
+    if let (Some(pd), Some(hinf)) = (pd, hinf) {
+        s.push_str(&format!(
+            "Peak torques: {:.3} N m (MB-PD/H∞) against {:.3} N m (MB-PD); torque roughness {:.3e} against \
+             {:.3e} N m per sample.\n",
+            hinf.metrics.peak_torque_nm,
+            pd.metrics.peak_torque_nm,
+            hinf.metrics.roughness_nm,
+            pd.metrics.roughness_nm
+        ));
+    }
+    s.push_str(&format!(
+        "\nWhy: the PD part of both laws has the bandwidth of (9), ω_h = ω_res / 2 (0.045 rad/s with the \
+         slosh frequency). Over a {:.0} s manoeuvre such a loop hardly corrects anything, so MB-PD's error is \
+         the open-loop effect of its feed-forward error: the parameter error, the panel's and the fuel's \
+         masses where its rigid model does not have them, and the appendages' reaction. The H∞ term of (12) \
+         closes a high-gain loop around the error state (W_e = 1000 (0.0001 s + 1)/(0.5 s + 1) in (46)) far \
+         above ω_h and removes that disturbance. Whether that costs torque is what the numbers above show; \
+         the torque needed is mostly the torque the motion needs, which both laws supply.\n",
+        study.setup.scenario.file.duration_s
+    ));
+    if !better {
+        s.push_str(
+            "\nThis disagrees with the paper's finding. The scenario was not tuned towards the paper; T, the \
+             control rate, the noise level and h_cm are our documented choices (the paper does not give them), \
+             and any of them, or the paper's unstated simulation details, can change the comparison.\n",
+        );
+    }
+    s.push_str(
+        "\n## Notes\n\n- ω_panel from (11) with Table II is 3.70 rad/s, not the 0.0917 rad/s printed in (42); \
+         ω_res is the slosh frequency either way, so the gains (45) are the paper's.\n- In the ideal run (plant \
+         = model, no noise) MB-PD's only error is the zero-order hold's, first order in the period: about 2e-5 \
+         rad at 1 kHz over 60 s, below 1e-6 rad at 25 kHz (tested).\n- Our step time is one call of the \
+         compiled on-board law; the paper's is a MATLAB control loop.\n",
+    );
+    s
+}
+
+fn metrics_table(study: &Study) -> String {
+    let mut s = String::from(
+        "| controller | RMS error j1, j2 (rad) | max error j1, j2 (rad) | RMS torque j1, j2 (N m) | peak torque (N m) | roughness j1, j2 (N m/sample) | synthesis (ms) | synthesised now |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    for o in &study.outcomes {
+        let m = &o.metrics;
+        let _ = writeln!(
+            s,
+            "| {} | {:.3e}, {:.3e} | {:.3e}, {:.3e} | {:.4}, {:.4} | {:.4} | {:.3e}, {:.3e} | {:.3} | {} |",
+            o.controller.name,
+            m.rms_error_per_joint_rad[0],
+            m.rms_error_per_joint_rad[1],
+            m.max_error_per_joint_rad[0],
+            m.max_error_per_joint_rad[1],
+            m.rms_torque_per_joint_nm[0],
+            m.rms_torque_per_joint_nm[1],
+            m.peak_torque_nm,
+            m.roughness_per_joint_nm[0],
+            m.roughness_per_joint_nm[1],
+            o.controller.file.synthesis_time_s * 1e3,
+            if o.controller.synthesised { "yes" } else { "no" },
+        );
+    }
+    s
+}
+
+fn monte_carlo_table(study: &Study) -> Option<String> {
+    let mut s = String::from(
+        "| controller | draws | RMS error (rad) mean [p5, p95] | max error (rad) | RMS torque (N m) | peak torque (N m) | roughness (N m/sample) |\n|---|---|---|---|---|---|---|\n",
+    );
+    let mut any = false;
+    for o in &study.outcomes {
+        let Some(mc) = &o.monte_carlo else { continue };
+        any = true;
+        let f = |x: &crate::monte_carlo::Spread| format!("{:.3e} [{:.3e}, {:.3e}]", x.mean, x.p5, x.p95);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            o.controller.name,
+            mc.draws,
+            f(&mc.rms_error_rad),
+            f(&mc.max_error_rad),
+            f(&mc.rms_torque_nm),
+            f(&mc.peak_torque_nm),
+            f(&mc.roughness_nm),
+        );
+    }
+    any.then_some(s)
+}
+
+fn scenario_text(study: &Study) -> String {
+    let f = &study.setup.scenario.file;
+    format!(
+        "Scenario `{}`: T = {} s, control at {} Hz (zero-order hold), RK4 with steps ≤ {} s, reference \
+         acceleration {:?}, noise σ_q = {} rad, σ_q̇ = {} rad/s (seed {}), h_cm = {:?} ({} N m s in the \
+         plant description), parameters ±{} % (seed {}), panel {}, slosh {}, appendage masses {:?}, H∞ part \
+         discretised by {:?}.\n",
+        study.setup.scenario.path.display(),
+        f.duration_s,
+        f.control_rate_hz,
+        f.integrator.max_step_s,
+        f.reference_acceleration,
+        f.noise.q_std_rad,
+        f.noise.qd_std_rad_s,
+        f.noise.seed,
+        f.h_cm,
+        study.setup.description.h_cm,
+        f.uncertainty.spread * 100.0,
+        f.uncertainty.seed,
+        if f.panel { "on" } else { "off" },
+        if f.slosh { "on" } else { "off" },
+        f.mass_accounting,
+        f.hinf_discretisation,
+    )
+}
+
+/// The text of `report.md`.
+pub fn markdown(study: &Study) -> String {
+    let mut s = String::from("# Trade-off study: MB-PD and MB-PD/H∞ (Section IV)\n\n");
+    s.push_str(&scenario_text(study));
+    s.push_str("\n## Table III: computational effort\n\n");
+    s.push_str(&table_iii(study));
+    s.push_str(
+        "\nOurs is the wall time of one `step` call of the on-board law (compiled Rust, one core), \
+         measured with `std::time::Instant` around each call; the paper's is one control loop in MATLAB \
+         on a 3.59 GHz PC. The ratio says nothing about the laws beyond that both are cheap.\n",
+    );
+    s.push_str("\n## Table IV: the four criteria, measured\n\n");
+    s.push_str(&table_iv(study));
+    s.push_str(
+        "\nMarks: for each criterion the best of n controllers gets n `+`, the next n − 1 (lower is \
+         better; design complexity compares number of controllers, LMIs, controller order, then tuning \
+         parameters). The paper's marks are on a different scale and include LPV/H∞.\n",
+    );
+    s.push_str("\n## Metrics per joint\n\n");
+    s.push_str(&metrics_table(study));
+    if let Some(mc) = monte_carlo_table(study) {
+        s.push_str("\n## Monte Carlo over uncertainty and noise draws\n\n");
+        s.push_str(&mc);
+        s.push_str(
+            "\nDraw i uses uncertainty seed and noise seed of the scenario plus i; every controller sees the \
+             same draws.\n",
+        );
+    }
+    s.push_str("\n## Outcome\n\n");
+    s.push_str(&outcome_text(study));
+    s.push_str(
+        "\n## Files\n\n- `<controller>.csv`: time series at the scenario's record rate (SI, radians; \
+         `panel_tip` = 2 η).\n- `fig3a_joint_angles.svg`, `fig3b_torques.svg`, `fig4_errors.svg`: as the \
+         paper's Figs. 3a, 3b and 4.\n- `base_attitude.svg`, `appendages.svg`: base attitude and rate, \
+         panel tip deflection and slosh displacement.\n",
+    );
+    s
+}
+
+fn next_run_name(reports: &Path) -> Result<String, SimError> {
+    let mut highest = 0;
+    for entry in std::fs::read_dir(reports).map_err(io(reports))? {
+        let entry = entry.map_err(io(reports))?;
+        if let Some(n) = entry
+            .file_name()
+            .to_str()
+            .and_then(|n| n.strip_prefix("run-"))
+            .and_then(|n| n.parse::<u32>().ok())
+        {
+            highest = highest.max(n);
+        }
+    }
+    Ok(format!("run-{:04}", highest + 1))
+}
+
+/// Writes one record's time series as CSV to `path`.
+pub fn write_csv(path: &Path, record: &crate::record::Record) -> Result<(), SimError> {
+    let mut out = BufWriter::new(File::create(path).map_err(io(path))?);
+    record.write_csv(&mut out).map_err(io(path))?;
+    out.flush().map_err(io(path))
+}
+
+/// Writes `reports/<run>/` for `study` and returns its path.
+pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
+    std::fs::create_dir_all(reports).map_err(io(reports))?;
+    let tmp = tempfile::Builder::new()
+        .prefix(".incomplete-")
+        .tempdir_in(reports)
+        .map_err(io(reports))?;
+    for o in &study.outcomes {
+        write_csv(&tmp.path().join(format!("{}.csv", o.controller.name)), &o.record)?;
+    }
+    let records: Vec<_> = study.outcomes.iter().map(|o| &o.record).collect();
+    plot::write_all(tmp.path(), &records)?;
+    let md = tmp.path().join("report.md");
+    std::fs::write(&md, markdown(study)).map_err(io(&md))?;
+    let staged = tmp.keep();
+    loop {
+        let target = reports.join(next_run_name(reports)?);
+        if target.exists() {
+            continue;
+        }
+        match std::fs::rename(&staged, &target) {
+            Ok(()) => return Ok(target),
+            Err(_) if target.exists() => continue,
+            Err(e) => {
+                let _ = std::fs::remove_dir_all(&staged);
+                return Err(SimError::Io {
+                    path: target,
+                    source: e,
+                });
+            }
+        }
+    }
+}

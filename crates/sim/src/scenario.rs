@@ -1,0 +1,190 @@
+//! The evaluation scenario (`designs/scenario.ron`): trajectory timing, control rate,
+//! integration, noise, angular momentum, uncertainty and appendages. Every default is
+//! documented in that file; this module reads and checks it.
+
+use std::path::{Path, PathBuf};
+
+use ffsms::MassAccounting;
+use nalgebra::Vector2;
+use serde::{Deserialize, Serialize};
+
+use crate::SimError;
+use crate::error::io;
+use crate::law::HinfDiscretisation;
+use crate::noise::NoiseSettings;
+use crate::trajectory::Trajectory;
+
+/// Where the angular momentum h_cm of the run comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum AngularMomentum {
+    /// The `h_cm` of the scenario's plant description file.
+    FromPlant,
+    /// This value (N m s).
+    Value(f64),
+}
+
+/// Which reference acceleration the law gets at a control sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ReferenceAcceleration {
+    /// The mean of q̈_d over the coming hold interval, the acceleration a zero-order-held torque
+    /// can realise.
+    HoldMean,
+    /// q̈_d at the sample instant: the held torque then lags the reference by half a period.
+    Sampled,
+}
+
+/// The fixed-step RK4 integration of the plant between control samples.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct IntegratorSettings {
+    /// Largest RK4 step (s); each control period is split into ⌈period / max_step⌉ equal steps.
+    pub max_step_s: f64,
+}
+
+/// The parameter uncertainty of the true plant.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UncertaintySettings {
+    /// Relative spread of each parameter's factor, uniform in [1 − spread, 1 + spread].
+    pub spread: f64,
+    /// Seed of the factors.
+    pub seed: u64,
+}
+
+/// A scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// The plant description of the true plant, relative to the scenario file.
+    pub plant: PathBuf,
+    /// The design files of the study, relative to the scenario file.
+    pub designs: Vec<PathBuf>,
+    /// T of (41) and the length of a run (s).
+    pub duration_s: f64,
+    /// q_in of (40) (degrees).
+    pub q_in_deg: [f64; 2],
+    /// q_fin of (40) (degrees).
+    pub q_fin_deg: [f64; 2],
+    /// Rate of the control law (Hz); torques are held between samples.
+    pub control_rate_hz: f64,
+    /// The reference acceleration the law gets.
+    pub reference_acceleration: ReferenceAcceleration,
+    /// Plant integration.
+    pub integrator: IntegratorSettings,
+    /// Joint measurement noise.
+    pub noise: NoiseSettings,
+    /// Angular momentum about the system centre of mass.
+    pub h_cm: AngularMomentum,
+    /// Parameter uncertainty of the true plant.
+    pub uncertainty: UncertaintySettings,
+    /// Whether the flexible panel is part of the true plant.
+    pub panel: bool,
+    /// Whether the fuel slosh is part of the true plant.
+    pub slosh: bool,
+    /// Whether the panel's and the fuel's masses are extra bodies the controller's model does
+    /// not know, or already counted in body 0.
+    pub mass_accounting: MassAccounting,
+    /// Discretisation of the H∞ part of MB-PD/H∞ at the control period.
+    pub hinf_discretisation: HinfDiscretisation,
+    /// Rate of the time series written to CSV files and plotted (Hz); metrics use every
+    /// control sample.
+    pub record_rate_hz: f64,
+}
+
+/// A loaded scenario with where it came from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    /// The file.
+    pub path: PathBuf,
+    /// Its content.
+    pub file: ScenarioFile,
+}
+
+impl Scenario {
+    /// Reads and checks a scenario file.
+    pub fn load(path: &Path) -> Result<Self, SimError> {
+        let text = std::fs::read_to_string(path).map_err(io(path))?;
+        let file: ScenarioFile = ron::Options::default()
+            .with_default_extension(synth::design::ron_extensions())
+            .from_str(&text)
+            .map_err(|e| SimError::Parse {
+                path: path.to_path_buf(),
+                line: e.span.start.line,
+                col: e.span.start.col,
+                message: e.code.to_string(),
+            })?;
+        let scenario = Self {
+            path: path.to_path_buf(),
+            file,
+        };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Checks every setting's range.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let f = &self.file;
+        let invalid = |field: &str, value: f64, reason: &'static str| SimError::Invalid {
+            path: self.path.clone(),
+            field: field.into(),
+            value,
+            reason,
+        };
+        let positive = [
+            ("duration_s", f.duration_s),
+            ("control_rate_hz", f.control_rate_hz),
+            ("integrator.max_step_s", f.integrator.max_step_s),
+            ("record_rate_hz", f.record_rate_hz),
+        ];
+        for (field, value) in positive {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(invalid(field, value, "must be positive and finite"));
+            }
+        }
+        for (field, value) in [
+            ("noise.q_std_rad", f.noise.q_std_rad),
+            ("noise.qd_std_rad_s", f.noise.qd_std_rad_s),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(invalid(field, value, "must be non-negative and finite"));
+            }
+        }
+        let spread = f.uncertainty.spread;
+        if !(spread.is_finite() && (0.0..1.0).contains(&spread)) {
+            return Err(invalid("uncertainty.spread", spread, "must lie in [0, 1)"));
+        }
+        if f.record_rate_hz > f.control_rate_hz {
+            return Err(invalid(
+                "record_rate_hz",
+                f.record_rate_hz,
+                "must not exceed control_rate_hz",
+            ));
+        }
+        for (field, q) in [("q_in_deg", f.q_in_deg), ("q_fin_deg", f.q_fin_deg)] {
+            if let Some(&v) = q.iter().find(|v| !v.is_finite()) {
+                return Err(invalid(field, v, "must be finite"));
+            }
+        }
+        if let AngularMomentum::Value(h) = f.h_cm
+            && !h.is_finite()
+        {
+            return Err(invalid("h_cm", h, "must be finite"));
+        }
+        Ok(())
+    }
+
+    /// The desired trajectory (40)–(41).
+    pub fn trajectory(&self) -> Trajectory {
+        let rad = |d: [f64; 2]| Vector2::new(d[0].to_radians(), d[1].to_radians());
+        Trajectory::new(
+            rad(self.file.q_in_deg),
+            rad(self.file.q_fin_deg),
+            self.file.duration_s,
+        )
+    }
+
+    /// A path the scenario names, resolved relative to the scenario file.
+    pub fn resolve(&self, reference: &Path) -> PathBuf {
+        synth::physical::resolve_reference(&self.path, reference)
+    }
+}

@@ -1,0 +1,199 @@
+//! The trade-off study of Section IV over the scenario's designs: bring every controller file
+//! up to date (synthesise a design whose controller is missing or whose design hash
+//! differs), simulate each controller on the scenario, optionally over Monte Carlo draws.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use serde::Serialize;
+use synth::controller_file::ControllerFile;
+use synth::design::Design;
+
+use crate::SimError;
+use crate::complexity::Complexity;
+use crate::metrics::Metrics;
+use crate::monte_carlo::MonteCarloStats;
+use crate::record::Record;
+use crate::run::{RunOptions, Setup};
+
+/// A controller of the study, up to date with its design.
+#[derive(Debug, Clone)]
+pub struct StudyController {
+    /// The design file's stem (`mbpd`, `mbpd_hinf`).
+    pub name: String,
+    /// The design file.
+    pub design_path: PathBuf,
+    /// The controller file.
+    pub controller_path: PathBuf,
+    /// Whether this study synthesised it (it was missing or out of date).
+    pub synthesised: bool,
+    /// The controller file's content.
+    pub file: ControllerFile,
+    /// Design-complexity numbers.
+    pub complexity: Complexity,
+}
+
+/// Loads `path` if it exists, parses and carries `hash`.
+fn current_controller(path: &Path, hash: &str) -> Option<ControllerFile> {
+    let file = ControllerFile::load(path).ok()?;
+    (file.design_hash == hash).then_some(file)
+}
+
+/// The controllers of the scenario's designs, synthesising (and writing to
+/// `controllers_dir`) those whose file is missing, unreadable or out of date.
+pub fn controllers(setup: &Setup, controllers_dir: &Path) -> Result<Vec<StudyController>, SimError> {
+    setup
+        .scenario
+        .file
+        .designs
+        .iter()
+        .map(|reference| {
+            let design_path = setup.scenario.resolve(reference);
+            let design = Design::load(&design_path)?;
+            let hash = design.hash()?;
+            let controller_path = controllers_dir.join(format!("{}.controller.ron", design.file.name));
+            let (file, synthesised) = match current_controller(&controller_path, &hash) {
+                Some(file) => (file, false),
+                None => {
+                    let file = synth::pipeline::synthesize_design(&design)?;
+                    file.write(controllers_dir)?;
+                    (file, true)
+                }
+            };
+            let name = design_path
+                .file_stem()
+                .map_or_else(|| design.file.name.clone(), |s| s.to_string_lossy().into_owned());
+            Ok(StudyController {
+                name,
+                complexity: Complexity::of(&design, &file),
+                design_path,
+                controller_path,
+                synthesised,
+                file,
+            })
+        })
+        .collect()
+}
+
+/// The outcome for one controller.
+#[derive(Debug, Clone)]
+pub struct ControllerOutcome {
+    /// The controller.
+    pub controller: StudyController,
+    /// The scenario run (draw 0).
+    pub record: Record,
+    /// Its metrics.
+    pub metrics: Metrics,
+    /// Monte Carlo statistics, when asked for.
+    pub monte_carlo: Option<MonteCarloStats>,
+}
+
+/// The study's result.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// The scenario and true plant.
+    pub setup: Setup,
+    /// One outcome per design, in the scenario's order.
+    pub outcomes: Vec<ControllerOutcome>,
+}
+
+/// Summary numbers of one controller, the `controllers` entries of `evaluate --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ControllerSummary {
+    /// Design file stem.
+    pub name: String,
+    /// Law kind.
+    pub kind: &'static str,
+    /// RMS joint error over both joints (rad).
+    pub rms_error_rad: f64,
+    /// Maximum joint error (rad).
+    pub max_error_rad: f64,
+    /// RMS torque over both joints (N m).
+    pub rms_torque_nm: f64,
+    /// Peak torque (N m).
+    pub peak_torque_nm: f64,
+    /// Median `step` time (µs).
+    pub step_time_us: f64,
+    /// 99th percentile `step` time (µs).
+    pub step_time_p99_us: f64,
+    /// Torque roughness (N m per sample).
+    pub roughness_nm: f64,
+    /// Per-joint metrics and step times.
+    pub metrics: Metrics,
+    /// Synthesis time from the controller file (s).
+    pub synthesis_time_s: f64,
+    /// Whether this run synthesised the controller.
+    pub synthesised: bool,
+    /// Design complexity.
+    pub complexity: Complexity,
+    /// Monte Carlo statistics, when asked for.
+    pub monte_carlo: Option<MonteCarloStats>,
+}
+
+impl ControllerOutcome {
+    /// The summary of this outcome.
+    pub fn summary(&self) -> ControllerSummary {
+        let m = &self.metrics;
+        ControllerSummary {
+            name: self.controller.name.clone(),
+            kind: self.record.kind,
+            rms_error_rad: m.rms_error_rad,
+            max_error_rad: m.max_error_rad,
+            rms_torque_nm: m.rms_torque_nm,
+            peak_torque_nm: m.peak_torque_nm,
+            step_time_us: m.step_time_median_us,
+            step_time_p99_us: m.step_time_p99_us,
+            roughness_nm: m.roughness_nm,
+            metrics: *m,
+            synthesis_time_s: self.controller.file.synthesis_time_s,
+            synthesised: self.controller.synthesised,
+            complexity: self.controller.complexity,
+            monte_carlo: self.monte_carlo,
+        }
+    }
+}
+
+/// Runs the study: every controller on the scenario (draw 0, one after the other so that step
+/// times are not disturbed), then, if `draws > 0`, every controller on draws 0 … draws−1 in
+/// parallel, calling `progress` after each finished run.
+pub fn run(
+    setup: Setup,
+    controllers: Vec<StudyController>,
+    draws: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Study, SimError> {
+    let mut outcomes = Vec::with_capacity(controllers.len());
+    for c in controllers {
+        let record = setup.run(&c.name, &c.file, &RunOptions::default())?;
+        let metrics = Metrics::of(&record);
+        outcomes.push(ControllerOutcome {
+            controller: c,
+            record,
+            metrics,
+            monte_carlo: None,
+        });
+    }
+    if draws > 0 {
+        let jobs: Vec<(usize, u64)> = (0..outcomes.len())
+            .flat_map(|c| (0..draws as u64).map(move |d| (c, d)))
+            .collect();
+        let results: Vec<(usize, Metrics)> = jobs
+            .par_iter()
+            .map(|&(c, draw)| {
+                let ctl = &outcomes[c].controller;
+                let options = RunOptions {
+                    draw,
+                    ..RunOptions::default()
+                };
+                let m = Metrics::of(&setup.run(&ctl.name, &ctl.file, &options)?);
+                progress();
+                Ok((c, m))
+            })
+            .collect::<Result<_, SimError>>()?;
+        for (c, outcome) in outcomes.iter_mut().enumerate() {
+            let metrics: Vec<Metrics> = results.iter().filter(|(i, _)| *i == c).map(|(_, m)| *m).collect();
+            outcome.monte_carlo = Some(MonteCarloStats::of(&metrics));
+        }
+    }
+    Ok(Study { setup, outcomes })
+}

@@ -1,0 +1,100 @@
+//! `cargo xtask evaluate [--json] [--monte-carlo N] [--quiet]`: the trade-off study over the
+//! scenario's designs.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use sim::report;
+use sim::run::Setup;
+use sim::scenario::Scenario;
+
+/// Arguments of `evaluate`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The scenario file; it lists the designs.
+    #[arg(long, default_value = "designs/scenario.ron")]
+    scenario: PathBuf,
+    /// Directory of the controller files (missing or out-of-date ones are synthesised here).
+    #[arg(long, default_value = "controllers")]
+    controllers: PathBuf,
+    /// Directory of the reports; each run writes `<reports>/run-NNNN/`.
+    #[arg(long, default_value = "reports")]
+    reports: PathBuf,
+    /// Print a JSON summary instead of the tables.
+    #[arg(long)]
+    json: bool,
+    /// Also run N uncertainty and noise draws per controller, in parallel.
+    #[arg(long, default_value_t = 0)]
+    monte_carlo: usize,
+    /// Print nothing but errors (and the JSON with --json); no progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Synthesises what is stale, simulates, prints the tables and writes the report.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let scenario = Scenario::load(&args.scenario)?;
+    let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
+    let controllers = sim::study::controllers(&setup, &args.controllers).with_context(|| {
+        format!(
+            "bringing the controllers in {} up to date",
+            args.controllers.display()
+        )
+    })?;
+    let chatty = !args.quiet && !args.json;
+    if chatty {
+        for c in controllers.iter().filter(|c| c.synthesised) {
+            println!(
+                "synthesised  {} -> {}",
+                c.design_path.display(),
+                c.controller_path.display()
+            );
+        }
+    }
+    let total = (args.monte_carlo * controllers.len()) as u64;
+    let bar = if args.monte_carlo > 0 && !args.quiet && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::new(total);
+        bar.set_style(
+            ProgressStyle::with_template("monte carlo {bar:40} {pos}/{len} runs, {elapsed} (eta {eta})")
+                .context("progress bar template")?,
+        );
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let tick = || bar.inc(1);
+    let study = sim::study::run(setup, controllers, args.monte_carlo, &tick).context("running the study")?;
+    bar.finish_and_clear();
+    let dir = report::write(&study, &args.reports)
+        .with_context(|| format!("writing the report into {}", args.reports.display()))?;
+    if args.json {
+        let value = serde_json::json!({
+            "report_dir": dir,
+            "scenario": study.setup.scenario.path,
+            "monte_carlo": args.monte_carlo,
+            "hinf_tracks_better": report::hinf_tracks_better(&study).map(|(b, _, _)| b),
+            "controllers": study.outcomes.iter().map(|o| o.summary()).collect::<Vec<_>>(),
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else if chatty {
+        println!(
+            "\nTable III: computational effort\n\n{}",
+            report::table_iii(&study)
+        );
+        println!("Table IV: criteria and ranking\n\n{}", report::table_iv(&study));
+        if let Some((better, e, t)) = report::hinf_tracks_better(&study) {
+            println!(
+                "MB-PD/H∞ vs MB-PD: {e:.3e} x the RMS error at {t:.3} x the RMS torque: {}",
+                if better {
+                    "tracks better at similar torque"
+                } else {
+                    "not better at similar torque"
+                }
+            );
+        }
+        println!("report       {}", dir.join("report.md").display());
+    }
+    Ok(())
+}

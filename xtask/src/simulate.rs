@@ -1,0 +1,105 @@
+//! `cargo xtask simulate CONTROLLER.ron [--duration S] [--h-cm H] [--ideal] [--seed N] --csv FILE`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use sim::metrics::Metrics;
+use sim::run::{RunOptions, Setup};
+use sim::scenario::Scenario;
+use synth::controller_file::ControllerFile;
+
+/// Arguments of `simulate`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The controller file.
+    controller: PathBuf,
+    /// The scenario file.
+    #[arg(long, default_value = "designs/scenario.ron")]
+    scenario: PathBuf,
+    /// T of the trajectory and the run (s), instead of the scenario's.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Angular momentum h_cm (N m s) of the plant and the law, instead of the scenario's.
+    #[arg(long, allow_negative_numbers = true)]
+    h_cm: Option<f64>,
+    /// The true plant is the controller's model: no uncertainty, no noise, no panel, no slosh,
+    /// ĉ_h included.
+    #[arg(long)]
+    ideal: bool,
+    /// Uncertainty and noise draw: the scenario's seeds plus N (0: the scenario as written).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Control rate (Hz), instead of the scenario's.
+    #[arg(long)]
+    control_rate: Option<f64>,
+    /// Where to write the time series (CSV, SI units and radians).
+    #[arg(long)]
+    csv: PathBuf,
+    /// Print the metrics as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the controller once and writes the CSV (atomically).
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let file = ControllerFile::load(&args.controller)?;
+    let scenario = Scenario::load(&args.scenario)?;
+    let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
+    let options = RunOptions {
+        duration_s: args.duration,
+        h_cm: args.h_cm,
+        ideal: args.ideal,
+        draw: args.seed,
+        control_rate_hz: args.control_rate,
+        ..RunOptions::default()
+    };
+    let record = setup
+        .run(&file.name, &file, &options)
+        .with_context(|| format!("simulating {}", args.controller.display()))?;
+    let dir = match args.csv.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let tmp = tempfile_in(&dir)?;
+    sim::report::write_csv(tmp.path(), &record)?;
+    tmp.persist(&args.csv)
+        .with_context(|| format!("writing {}", args.csv.display()))?;
+    let m = Metrics::of(&record);
+    if args.json {
+        let theta0 = record.final_state[ffsms::coordinate::THETA0];
+        let value = serde_json::json!({
+            "name": file.name,
+            "kind": record.kind,
+            "csv": args.csv,
+            "rms_error_rad": m.rms_error_rad,
+            "max_error_rad": m.max_error_rad,
+            "rms_torque_nm": m.rms_torque_nm,
+            "peak_torque_nm": m.peak_torque_nm,
+            "step_time_us": m.step_time_median_us,
+            "final_theta0_rad": theta0,
+            "metrics": m,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else {
+        println!("controller   {} ({})", file.name, record.kind);
+        println!(
+            "error        RMS {:.4e} rad, max {:.4e} rad (joints {:.3e}, {:.3e})",
+            m.rms_error_rad, m.max_error_rad, m.max_error_per_joint_rad[0], m.max_error_per_joint_rad[1]
+        );
+        println!(
+            "torque       RMS {:.4} N m, peak {:.4} N m, roughness {:.3e} N m/sample",
+            m.rms_torque_nm, m.peak_torque_nm, m.roughness_nm
+        );
+        println!(
+            "step         median {:.3} µs, p99 {:.3} µs",
+            m.step_time_median_us, m.step_time_p99_us
+        );
+        println!("written      {}", args.csv.display());
+    }
+    Ok(())
+}
+
+fn tempfile_in(dir: &std::path::Path) -> anyhow::Result<tempfile::NamedTempFile> {
+    tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("creating a temporary file in {}", dir.display()))
+}
