@@ -84,6 +84,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             report::table_iii(&study)
         );
         println!("Table IV: criteria and ranking\n\n{}", report::table_iv(&study));
+        if let Some(mc) = report::monte_carlo_table(&study) {
+            println!("Monte Carlo: mean [5th, 95th percentile]\n\n{mc}");
+        }
         if let Some((better, e, t)) = report::hinf_tracks_better(&study) {
             println!(
                 "MB-PD/H∞ vs MB-PD: {e:.3e} x the RMS error at {t:.3} x the RMS torque: {}",

@@ -227,7 +227,8 @@ fn metrics_table(study: &Study) -> String {
     s
 }
 
-fn monte_carlo_table(study: &Study) -> Option<String> {
+/// The Monte Carlo table (mean [5th, 95th percentile]), when the study has draws.
+pub fn monte_carlo_table(study: &Study) -> Option<String> {
     let mut s = String::from(
         "| controller | draws | RMS error (rad) mean [p5, p95] | max error (rad) | RMS torque (N m) | peak torque (N m) | roughness (N m/sample) |\n|---|---|---|---|---|---|---|\n",
     );
