@@ -61,7 +61,7 @@ fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), SimError> {
             .configure_mesh()
             .x_desc("t (s)")
             .y_desc(panel.y_label.as_str())
-            .y_label_formatter(&|v| format!("{v:.3e}"))
+            .y_label_formatter(&|v| tick_label(*v))
             .draw()
             .map_err(|e| fail(&e))?;
         for s in &panel.series {
@@ -170,4 +170,23 @@ pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
             },
         ],
     )
+}
+
+/// A tick label with four significant digits: plain for magnitudes in [1e-3, 1e4), scientific
+/// otherwise, and `0` for values that are zero up to rounding of the axis range.
+fn tick_label(v: f64) -> String {
+    let a = v.abs();
+    if a < 1e-12 {
+        "0".to_string()
+    } else if (1e-3..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+        let text = format!("{v:.decimals$}");
+        if text.contains('.') {
+            text.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            text
+        }
+    } else {
+        format!("{v:.3e}")
+    }
 }
