@@ -143,7 +143,7 @@ impl CartesianCore {
 }
 
 /// Cartesian MB-PD: `r̈_cmd = r̈_d + K_D (ṙ_d − ṙ_E) + K_P (r_d − r_E)`, (5) on the end
-/// effector, realised by (4) through J*⁻¹ as in (2)–(3) (see the [module](self) docs). On the
+/// effector, realised by (4) through J*⁻¹ as in (2)–(3) (see the module docs of `runtime::cartesian`). On the
 /// nominal model the end-effector error obeys `ë + K_D ė + K_P e = 0`, (7) without
 /// disturbances. With [`crate::CoriolisTerm::Omitted`] only ĉ_h of (4) is dropped; the
 /// kinematic bias `a_E` is always compensated.

@@ -4,7 +4,8 @@
 //! - [`riccati`]: stabilising solutions of the H∞ Riccati equations;
 //! - [`hinf`]: γ-iteration and the certified central controller;
 //! - [`controller_file`]: controller files and their certificates;
-//! - [`pipeline`]: design → controller file.
+//! - [`pipeline`]: design → controller file;
+//! - [`psm`]: parameter set mapping, the reduction of the quasi-LPV model (30), (48).
 
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -18,6 +19,7 @@ pub mod mbpd;
 pub mod mbpd_hinf;
 pub mod physical;
 pub mod pipeline;
+pub mod psm;
 pub mod riccati;
 pub mod weights;
 

@@ -5,7 +5,7 @@
 //! `D12`, `D21` by SVD (A2); test A3, A4; bracket γ_opt and narrow the bracket (regula falsi
 //! on the coupling margin where it applies, geometric bisection otherwise; see
 //! `search_gamma_opt`) until `γ_hi/γ_lo − 1 ≤ gamma_rel_tol`, with the full test of
-//! [`riccati_pair`] at every γ (X∞ ≥ 0, Y∞ ≥ 0, ρ(X∞Y∞) < γ², not only the closed-loop
+//! [`riccati_pair()`] at every γ (X∞ ≥ 0, Y∞ ≥ 0, ρ(X∞Y∞) < γ², not only the closed-loop
 //! poles). The central controller degenerates as
 //! γ → γ_opt, so the delivered one is designed at `γ = γ_opt (1 + gamma_backoff)` and, if
 //! its certificate fails, at `γ_opt (1 + gamma_backoff · 2ᵏ)`, k = 1, 2, …, up to
@@ -13,7 +13,7 @@
 //!
 //! The certificate is computed on the user's plant (with its `D22`) by routes independent
 //! of the synthesis Riccati equations: the closed-loop poles of `P ⋆ K`; `‖P ⋆ K‖∞` by the
-//! level-set method of [`lti::hinf_norm`] (an attained value, so a lower bound, at most
+//! level-set method of [`lti::hinf_norm()`] (an attained value, so a lower bound, at most
 //! `γ (1 + 1e-6)`); and the bounded-real lemma at `γ (1 + 1e-6)`
 //! ([`crate::riccati::bounded_real`]), whose stabilising solution proves the upper bound.
 //! A controller whose certificate fails is never returned.
