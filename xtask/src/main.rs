@@ -32,6 +32,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    restore_default_sigpipe();
     faer::set_global_parallelism(faer::Par::Seq);
     let cli = Cli::parse();
     let result = match &cli.command {
@@ -63,4 +64,15 @@ fn error_chain(e: &anyhow::Error) -> String {
         }
     }
     text
+}
+
+/// Lets a closed pipe (`cargo xtask inspect … | head`) end the process quietly, as for any
+/// command-line tool, instead of making `println!` panic: Rust ignores SIGPIPE by default.
+fn restore_default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
 }
