@@ -25,6 +25,14 @@ fn scale<T: Scalar>(c: &mut [T], rows: usize, cols: usize, ld: usize, beta: T) {
     }
 }
 
+/// Scales the `len` entries of a strided vector by `beta`, with [`scale`]'s `beta = 0` rule.
+fn scale_vector<T: Scalar>(y: &mut [T], len: usize, inc: isize, beta: T) {
+    for i in 0..len {
+        let v = &mut y[vec_idx(i, len, inc)];
+        *v = if beta == T::ZERO { T::ZERO } else { beta * *v };
+    }
+}
+
 /// `C ← α op(A) op(B) + β C` (`?gemm`), the product computed by faer.
 ///
 /// # Safety
@@ -113,10 +121,7 @@ pub(crate) unsafe fn gemv<T: Scalar>(
             return Ok(());
         }
         let ys = mat_mut(y, vec_len(ly, incy), 1, 1, 10)?;
-        for i in 0..ly {
-            let v = &mut ys[vec_idx(i, ly, incy)];
-            *v = if beta == T::ZERO { T::ZERO } else { beta * *v };
-        }
+        scale_vector(ys, ly, incy, beta);
         if alpha == T::ZERO {
             return Ok(());
         }
@@ -174,10 +179,7 @@ pub(crate) unsafe fn symv<T: Scalar>(
             return Ok(());
         }
         let ys = mat_mut(y, vec_len(n, incy), 1, 1, 9)?;
-        for i in 0..n {
-            let v = &mut ys[vec_idx(i, n, incy)];
-            *v = if beta == T::ZERO { T::ZERO } else { beta * *v };
-        }
+        scale_vector(ys, n, incy, beta);
         if alpha == T::ZERO {
             return Ok(());
         }
