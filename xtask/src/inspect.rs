@@ -85,6 +85,24 @@ fn to_json(file: &ControllerFile) -> Value {
         v["plant"] = plant_json(&h.plant);
         v["certificate"] = serde_json::to_value(&h.certificate).unwrap_or(Value::Null);
     }
+    if let Some(p) = file.controller.polytopic() {
+        v["gamma"] = json!(p.gamma);
+        v["gamma_opt"] = json!(p.gamma_opt);
+        v["gamma_lmi"] = json!(p.gamma_opt);
+        v["lmi_count"] = json!(p.certificate.lmi_count);
+        v["vertices"] = Value::Array(
+            p.vertices
+                .iter()
+                .map(|e| json!({ "controller": realization_json(&e.controller), "plant": plant_json(&e.plant) }))
+                .collect(),
+        );
+        v["certificate"] = serde_json::to_value(&p.certificate).unwrap_or(Value::Null);
+    }
+    if let synth::controller_file::ControllerKind::LpvHinf(l) = &file.controller {
+        v["psm"] = serde_json::to_value(&l.psm).unwrap_or(Value::Null);
+        v["vertex_theta"] = json!(l.vertex_theta);
+        v["model"] = serde_json::to_value(&l.model).unwrap_or(Value::Null);
+    }
     v
 }
 
@@ -111,6 +129,36 @@ fn print_summary(file: &ControllerFile) {
         for note in &d.notes {
             println!("note         {note}");
         }
+    }
+    if let Some(p) = file.controller.polytopic() {
+        let c = &p.certificate;
+        println!(
+            "gamma        {:.9e}  (LMI optimum {:.9e}; largest vertex Riccati γ_opt {:.9e})",
+            p.gamma, c.gamma_lmi, c.gamma_vertex_max
+        );
+        println!(
+            "LMIs         {} (2^(l+1) + 1), solver {:?} in {} iterations; centring {:?}",
+            c.lmi_count, c.gamma_problem.status, c.gamma_problem.iterations, c.centring_problem.status
+        );
+        println!(
+            "vertices     {}, controller order {}; X_cl condition {:.3e}",
+            p.vertices.len(),
+            p.vertices.first().map_or(0, |v| v.controller.a.nrows()),
+            c.lyapunov_condition
+        );
+        for (k, v) in c.vertices.iter().enumerate() {
+            println!(
+                "vertex {k:<5} abscissa {:.4e}; ‖P⋆K‖∞/γ {:.8}; common-Lyapunov margin {:.3e}; vertex γ_opt {:.6e}",
+                v.closed_loop_abscissa,
+                v.norm_over_gamma,
+                v.common_lyapunov.min_eigenvalue,
+                v.vertex_gamma_opt
+            );
+        }
+        println!(
+            "interior     {} random points: max abscissa {:.4e}, max bounded-real eigenvalue {:.3e}",
+            c.interior_points, c.interior_max_abscissa, c.interior_max_lyapunov_eigenvalue
+        );
     }
     if let Some(h) = file.controller.hinf() {
         {
@@ -222,7 +270,9 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
             match design.file.plant {
                 PlantSpec::StateSpace(_) => "generalized plant (StateSpace)",
                 PlantSpec::MbPd(_) => "MB-PD (no weights)",
-                PlantSpec::MbPdHinf(_) => unreachable!(),
+                PlantSpec::Polytope(_) => "polytopic plant (Polytope)",
+                PlantSpec::LpvHinf(_) => "LPV/H∞ (PSM and weights (49))",
+                PlantSpec::MbPdHinf(_) => "MB-PD/H∞",
             }
         );
         return Ok(());

@@ -9,6 +9,7 @@
 //! * [`FullModel`]: the simulation model in (x₀, y₀, θ₀, q₁, q₂, η, s) with the flexible
 //!   panel and the fuel slosh, and consistent initial states.
 //! * [`integrate`]: RK4 and adaptive Dormand–Prince integrators.
+//! * [`trajectory`]: the desired joint trajectory (40)–(41).
 //!
 //! Units are SI and radians throughout.
 
@@ -27,6 +28,7 @@ pub mod parameters;
 mod path;
 pub mod quadrature;
 mod reduced;
+pub mod trajectory;
 
 /// The linear-algebra crate of this API (fixed-size vectors and matrices), re-exported so that
 /// callers use the same version.

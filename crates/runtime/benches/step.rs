@@ -1,21 +1,22 @@
-//! Per-sample cost of `ControlLaw::step` for MB-PD and for MB-PD/H∞ with a random stable
-//! 14-state controller (the paper's order), discretised at 1 kHz.
+//! Per-sample cost of `ControlLaw::step` for MB-PD, for MB-PD/H∞ with a random stable
+//! 14-state controller (the paper's order), discretised at 1 kHz, and for LPV/H∞ with m = 4
+//! (16 random stable vertex controllers of order 8, every vertex blended).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use ffsms::{Parameters, ReducedModel};
+use ffsms::{Parameters, QuasiLpv, ReducedModel};
 use lti::{Matrix, StateSpace};
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector4};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use runtime::{
-    ControlLaw, CoriolisTerm, Discretisation, JointMeasurement, JointReference, MbPdHinfLaw, MbPdLaw,
-    NominalModel, PdGains,
+    ControlLaw, CoriolisTerm, Discretisation, JointMeasurement, JointReference, LpvHinfLaw, MbPdHinfLaw,
+    MbPdLaw, NominalModel, PdGains, SchedulingMap,
 };
 use std::hint::black_box;
 
 /// Upper triangular A with poles spread from −0.05 to −216 rad/s, random B, C, D.
-fn random_controller(n: usize) -> StateSpace {
-    let mut rng = ChaCha8Rng::seed_from_u64(14);
+fn random_controller(n: usize, seed: u64) -> StateSpace {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let pole = |i: usize| -0.05 * (216.0f64 / 0.05).powf(i as f64 / (n - 1) as f64);
     let a = Matrix::from_fn(n, n, |i, j| match i.cmp(&j) {
         std::cmp::Ordering::Equal => pole(i),
@@ -55,10 +56,24 @@ fn step(c: &mut Criterion) {
     });
 
     let omitted = NominalModel::new(reduced, 25.0, CoriolisTerm::Omitted).unwrap();
-    let k = random_controller(14);
+    let k = random_controller(14, 14);
     let mut hinf = MbPdHinfLaw::new(gains, omitted, &k, 1e-3, Discretisation::Tustin).unwrap();
     c.bench_function("mbpd_hinf_step_14_states", |b| {
         b.iter(|| hinf.step(black_box(&m), black_box(&r)))
+    });
+
+    // θ = 0 at the benchmark's state, the centre of the box: all 16 weights are 1/16.
+    let x = Vector4::new(m.q[0], m.q[1], m.qd[0], m.qd[1]);
+    let rho = QuasiLpv::new(reduced, 25.0).scheduling_parameters(&x).unwrap();
+    let scales: Vec<f64> = rho.iter().map(|r| 0.1 * r.abs().max(1e-9)).collect();
+    let directions: Vec<Vec<f64>> = (0..4)
+        .map(|j| (0..8).map(|i| if i == 2 * j { 1.0 } else { 0.0 }).collect())
+        .collect();
+    let map = SchedulingMap::new(rho.as_slice(), &scales, &[], &directions, &[-1.0; 4], &[1.0; 4]).unwrap();
+    let vertices: Vec<StateSpace> = (0..16).map(|k| random_controller(8, 100 + k)).collect();
+    let mut lpv = LpvHinfLaw::new(reduced, 25.0, map, &vertices, 1e-3).unwrap();
+    c.bench_function("lpv_hinf_16_vertices_order_8", |b| {
+        b.iter(|| lpv.step(black_box(&m), black_box(&r)))
     });
 }
 

@@ -6,6 +6,9 @@
 //! * [`CartesianMbPdLaw`], [`CartesianMbPdHinfLaw`]: the same laws with the error in
 //!   end-effector coordinates, through the Cartesian form (2)–(3) and the generalized
 //!   Jacobian; their own `step` returns [`SingularJacobian`] near singularities.
+//! * [`LpvHinfLaw`]: the LPV/H∞ law (34)–(39), vertex H∞ controllers discretised by ZOH and
+//!   blended at every sample by the [`polytopic_coordinates`] (37)–(38) of the reduced
+//!   scheduling parameters θ that a [`SchedulingMap`] computes from ρ₁…ρ₈ of (48).
 //!
 //! Each law implements [`ControlLaw`]: at every sample, [`ControlLaw::step`] turns the joint
 //! measurement and the reference into joint torques without allocating. Construction checks
@@ -13,8 +16,7 @@
 //!
 //! The laws take their data as plain numbers (gains, realizations, the nominal
 //! [`ffsms::ReducedModel`]), not as controller files: reading those belongs to the caller,
-//! since this crate must not depend on `synth`. Each law lives in its own module so that the
-//! LPV/H∞ law (34)–(39) slots in beside them.
+//! since this crate must not depend on `synth`. Each law lives in its own module.
 
 #![warn(missing_docs)]
 
@@ -22,6 +24,7 @@ mod cartesian;
 mod controller;
 mod error;
 mod law;
+mod lpv_hinf;
 mod mbpd;
 mod mbpd_hinf;
 mod nominal;
@@ -32,6 +35,7 @@ pub use cartesian::{
 pub use controller::{DiscreteController, Discretisation};
 pub use error::RuntimeError;
 pub use law::{ControlLaw, JointMeasurement, JointReference};
+pub use lpv_hinf::{LpvHinfLaw, SchedulingMap, polytopic_coordinates};
 pub use mbpd::MbPdLaw;
 pub use mbpd_hinf::MbPdHinfLaw;
 pub use nominal::{CoriolisTerm, NominalModel, PdGains};

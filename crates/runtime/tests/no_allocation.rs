@@ -4,13 +4,13 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use ffsms::{Parameters, ReducedModel};
+use ffsms::{Parameters, QuasiLpv, ReducedModel};
 use lti::{Matrix, StateSpace};
-use nalgebra::Vector2;
+use nalgebra::{Vector2, Vector4};
 use runtime::{
     CartesianMbPdHinfLaw, CartesianMbPdLaw, CartesianMeasurement, CartesianReference, ControlLaw,
-    CoriolisTerm, Discretisation, JointMeasurement, JointReference, MbPdHinfLaw, MbPdLaw, NominalModel,
-    PdGains,
+    CoriolisTerm, Discretisation, JointMeasurement, JointReference, LpvHinfLaw, MbPdHinfLaw, MbPdLaw,
+    NominalModel, PdGains, SchedulingMap,
 };
 
 struct Counting;
@@ -68,6 +68,24 @@ fn controller(n: usize) -> StateSpace {
     StateSpace::new(a, b, c, d).unwrap()
 }
 
+/// LPV/H∞ with m = 4 (16 vertices of order 8), θ = 0 at `m` so that every vertex is blended.
+fn lpv_hinf(model: ReducedModel, m: &JointMeasurement) -> LpvHinfLaw {
+    let x = Vector4::new(m.q[0], m.q[1], m.qd[0], m.qd[1]);
+    let rho = QuasiLpv::new(model, 25.0).scheduling_parameters(&x).unwrap();
+    let directions: Vec<Vec<f64>> = (0..4)
+        .map(|j| (0..8).map(|i| if i == 2 * j { 1.0 } else { 0.0 }).collect())
+        .collect();
+    let map = SchedulingMap::new(rho.as_slice(), &[1.0; 8], &[], &directions, &[-1.0; 4], &[1.0; 4]).unwrap();
+    let vertices: Vec<StateSpace> = (0..16)
+        .map(|k| {
+            let base = controller(8);
+            let d = Matrix::from_fn(2, 4, |i, j| base.d()[(i, j)] + 0.01 * k as f64);
+            StateSpace::new(base.a().clone(), base.b().clone(), base.c().clone(), d).unwrap()
+        })
+        .collect();
+    LpvHinfLaw::new(model, 25.0, map, &vertices, 1e-3).unwrap()
+}
+
 #[test]
 fn step_does_not_allocate() {
     let model = ReducedModel::new(&Parameters::nominal()).unwrap();
@@ -86,6 +104,7 @@ fn step_does_not_allocate() {
         q: Vector2::new(-0.26, 1.05),
         qd: Vector2::new(0.01, -0.02),
     };
+    laws.push(Box::new(lpv_hinf(model, &m)));
     let mut r = JointReference {
         q: Vector2::new(-0.25, 1.06),
         qd: Vector2::new(0.012, -0.018),

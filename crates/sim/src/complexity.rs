@@ -54,12 +54,24 @@ impl Complexity {
                         .map(block_parameters)
                         .sum::<usize>()
             }
+            PlantSpec::Polytope(_) => 0,
+            PlantSpec::LpvHinf(spec) => {
+                let w = &spec.weights;
+                [&w.w_u, &w.w_e, &w.w_d, &w.w_n]
+                    .into_iter()
+                    .map(block_parameters)
+                    .sum::<usize>()
+            }
         };
+        let polytopic = file.controller.polytopic();
         Self {
             tuning_parameters,
-            lmis_solved: 0,
-            controller_order: file.controller.hinf().map_or(0, |h| h.controller.a.nrows()),
-            controllers: 1,
+            lmis_solved: polytopic.map_or(0, |p| p.certificate.lmi_count),
+            controller_order: polytopic.map_or_else(
+                || file.controller.hinf().map_or(0, |h| h.controller.a.nrows()),
+                |p| p.vertices.first().map_or(0, |v| v.controller.a.nrows()),
+            ),
+            controllers: polytopic.map_or(1, |p| p.vertices.len()),
         }
     }
 }

@@ -3,7 +3,9 @@
 
 use ffsms::ReducedModel;
 pub use runtime::{ControlLaw, JointMeasurement, JointReference};
-use runtime::{CoriolisTerm, Discretisation, MbPdHinfLaw, MbPdLaw, NominalModel, PdGains};
+use runtime::{
+    CoriolisTerm, Discretisation, LpvHinfLaw, MbPdHinfLaw, MbPdLaw, NominalModel, PdGains, SchedulingMap,
+};
 use serde::{Deserialize, Serialize};
 use synth::controller_file::{ControllerFile, ControllerKind, MbPdController};
 
@@ -80,7 +82,30 @@ pub fn build(file: &ControllerFile, settings: &LawSettings) -> Result<Box<dyn Co
                 .map_err(|e| err(e.to_string()))?;
             Ok(Box::new(law))
         }
-        ControllerKind::Hinf(_) => Err(SimError::UnsupportedController {
+        ControllerKind::LpvHinf(l) => {
+            let reduced = ReducedModel::new(&plant::parameters(&l.model)?)?;
+            let psm = &l.psm;
+            let map = SchedulingMap::new(
+                &psm.means,
+                &psm.scales,
+                &psm.constant_components,
+                &psm.directions,
+                &psm.lower,
+                &psm.upper,
+            )
+            .map_err(|e| err(e.to_string()))?;
+            let vertices = l
+                .polytopic
+                .vertices
+                .iter()
+                .map(|v| v.controller.to_state_space())
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| err(e.to_string()))?;
+            let law = LpvHinfLaw::new(reduced, settings.h_cm, map, &vertices, settings.period)
+                .map_err(|e| err(e.to_string()))?;
+            Ok(Box::new(law))
+        }
+        ControllerKind::Hinf(_) | ControllerKind::Polytopic(_) => Err(SimError::UnsupportedController {
             name: file.name.clone(),
             kind: file.controller.kind_name(),
         }),

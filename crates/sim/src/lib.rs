@@ -29,6 +29,6 @@ pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod study;
-pub mod trajectory;
+pub use ffsms::trajectory;
 
 pub use error::SimError;

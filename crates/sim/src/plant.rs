@@ -6,38 +6,9 @@ use synth::physical::PlantDescription;
 
 use crate::SimError;
 
-/// ffsms parameters for a plant description: Table I bodies, Table II panel and the slosh
-/// data. What the description does not say (the panel and slosh mounts) keeps ffsms's
-/// defaults ([`Parameters::nominal`]); panel and slosh are enabled and counted as
-/// [`MassAccounting::ExtraBodies`]. Only the two-link arm of the paper is supported.
+/// ffsms parameters for a plant description ([`PlantDescription::parameters`]).
 pub fn parameters(desc: &PlantDescription) -> Result<Parameters, SimError> {
-    desc.validate().map_err(|e| SimError::Plant(e.to_string()))?;
-    let [base, l1, l2] = desc.bodies.as_slice() else {
-        return Err(SimError::Plant(format!(
-            "{} bodies given; the simulator models the paper's base and two links (3 bodies)",
-            desc.bodies.len()
-        )));
-    };
-    let mut p = Parameters::nominal();
-    p.base.mass = base.m;
-    p.base.inertia = base.inertia;
-    p.base.r0 = base.r;
-    for (link, body) in p.links.iter_mut().zip([l1, l2]) {
-        link.mass = body.m;
-        link.inertia = body.inertia;
-        link.l = body.l.unwrap_or(0.0);
-        link.r = body.r;
-    }
-    p.panel.youngs_modulus = desc.panel.e;
-    p.panel.density = desc.panel.rho;
-    p.panel.length = desc.panel.l;
-    p.panel.width = desc.panel.w;
-    p.panel.thickness = desc.panel.h;
-    p.slosh.mass = desc.slosh.m;
-    p.slosh.stiffness = desc.slosh.k;
-    p.slosh.damping = desc.slosh.c;
-    p.validate()?;
-    Ok(p)
+    desc.parameters().map_err(|e| SimError::Plant(e.to_string()))
 }
 
 /// How the true plant differs from the description.

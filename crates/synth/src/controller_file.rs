@@ -43,15 +43,22 @@ pub enum ControllerKind {
     MbPd(MbPdController),
     /// The MB-PD law with an H∞ term (12).
     MbPdHinf(Box<MbPdHinfController>),
+    /// Vertex controllers of a polytopic plant (`Polytope` design, like `hinfgs`).
+    Polytopic(Box<PolytopicController>),
+    /// The LPV/H∞ law (34)–(39): vertex controllers scheduled on the PSM parameters θ.
+    LpvHinf(Box<LpvHinfController>),
 }
 
 impl ControllerKind {
-    /// The kind's name in `inspect --json` (`"hinf"`, `"mbpd"`, `"mbpd_hinf"`).
+    /// The kind's name in `inspect --json` (`"hinf"`, `"mbpd"`, `"mbpd_hinf"`,
+    /// `"polytopic_hinf"`, `"lpv_hinf"`).
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::Hinf(_) => "hinf",
             Self::MbPd(_) => "mbpd",
             Self::MbPdHinf(_) => "mbpd_hinf",
+            Self::Polytopic(_) => "polytopic_hinf",
+            Self::LpvHinf(_) => "lpv_hinf",
         }
     }
 
@@ -59,7 +66,7 @@ impl ControllerKind {
     pub fn hinf(&self) -> Option<&HinfController> {
         match self {
             Self::Hinf(h) => Some(h),
-            Self::MbPd(_) => None,
+            Self::MbPd(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
             Self::MbPdHinf(m) => Some(&m.hinf),
         }
     }
@@ -67,9 +74,18 @@ impl ControllerKind {
     /// The MB-PD gains and frequencies, for kinds that have them.
     pub fn mbpd(&self) -> Option<&MbPdController> {
         match self {
-            Self::Hinf(_) => None,
+            Self::Hinf(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
             Self::MbPd(m) => Some(m),
             Self::MbPdHinf(m) => Some(&m.mbpd),
+        }
+    }
+
+    /// The vertex controllers, for the polytopic kinds.
+    pub fn polytopic(&self) -> Option<&PolytopicController> {
+        match self {
+            Self::Polytopic(p) => Some(p),
+            Self::LpvHinf(l) => Some(&l.polytopic),
+            _ => None,
         }
     }
 }
@@ -93,6 +109,45 @@ pub struct MbPdHinfController {
     pub mbpd: MbPdController,
     /// The H∞ controller with its generalized plant (13)–(18) and certificate.
     pub hinf: HinfController,
+}
+
+/// One vertex Π_k: its generalized plant and its controller K_k.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VertexEntry {
+    /// K_k; all vertex controllers share one state basis, so (36) blends them entrywise.
+    pub controller: Realization,
+    /// The vertex plant.
+    pub plant: PartitionedPlant,
+}
+
+/// Certified vertex controllers of a polytopic plant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolytopicController {
+    /// The delivered γ (quadratic H∞ performance over the polytope).
+    pub gamma: f64,
+    /// The LMI optimum γ_lmi.
+    pub gamma_opt: f64,
+    /// The vertices, k = 0 … 2^m − 1.
+    pub vertices: Vec<VertexEntry>,
+    /// What was verified.
+    pub certificate: crate::lpv::PolytopicCertificate,
+}
+
+/// The LPV/H∞ law's data: the PSM map ρ → θ with its box, the vertex controllers and the
+/// nominal model that evaluates ρ(x), Ĥ(q) in (39).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LpvHinfController {
+    /// The nominal physical parameters (Tables I–II, slosh, h_cm).
+    pub model: PlantDescription,
+    /// The PSM reduction: singular values, reconstruction error, map and box.
+    pub psm: crate::psm::Psm,
+    /// θ at each vertex.
+    pub vertex_theta: Vec<Vec<f64>>,
+    /// The vertex controllers with their plants and certificate.
+    pub polytopic: PolytopicController,
 }
 
 /// A state-space realization in a file.

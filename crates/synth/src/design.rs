@@ -25,6 +25,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{Position, ShapeMismatch, SynthError};
 use crate::hinf::HinfOptions;
+use crate::lpv::{LpvOptions, PolytopicPlant};
+use crate::lpv_hinf::LpvHinfSpec;
 use crate::matrix_rows::MatrixRows;
 use crate::mbpd::MbPdSpec;
 use crate::mbpd_hinf::MbPdHinfSpec;
@@ -40,6 +42,9 @@ pub struct DesignFile {
     /// γ-iteration settings.
     #[serde(default)]
     pub hinf: HinfOptions,
+    /// Polytopic (LMI) synthesis settings, for `Polytope` and `LpvHinf` designs.
+    #[serde(default)]
+    pub lpv: LpvOptions,
 }
 
 /// The kinds of design.
@@ -52,6 +57,38 @@ pub enum PlantSpec {
     /// The MB-PD law plus an H∞ term (12), designed on the generalized plant of (13)–(18)
     /// with the weights (19)–(20), (46)–(47).
     MbPdHinf(Box<MbPdHinfSpec>),
+    /// A polytopic plant given by its vertices (like `hinfgs(pdP)`): B2, C2, D12, D21 the
+    /// same at every vertex, D22 = 0.
+    Polytope(PolytopeSpec),
+    /// The paper's LPV/H∞ design: PSM along the trajectory, vertex plants with the weights
+    /// (49) (Section IV.3).
+    LpvHinf(Box<LpvHinfSpec>),
+}
+
+/// The vertices of a polytopic plant, each `(a, b, c, d)` in one partition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolytopeSpec {
+    /// The vertex plants.
+    pub vertices: Vec<VertexPlant>,
+    /// Number of measurements (the last outputs).
+    pub nmeas: usize,
+    /// Number of controls (the last inputs).
+    pub ncon: usize,
+}
+
+/// One vertex plant of a `Polytope` design.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VertexPlant {
+    /// `A`.
+    pub a: MatrixRows,
+    /// `B = [B1 B2]`.
+    pub b: MatrixRows,
+    /// `C = [C1; C2]`.
+    pub c: MatrixRows,
+    /// `D = [D11 D12; D21 D22]`.
+    pub d: MatrixRows,
 }
 
 /// A generalized plant `P = (A, B, C, D)` with its partition.
@@ -184,13 +221,67 @@ impl Design {
         Ok((ss, g.nmeas, g.ncon))
     }
 
+    /// The vertex plants of a `Polytope` design, each checked as a `StateSpace` plant is
+    /// (errors name the vertex).
+    pub fn polytopic_plant(&self, spec: &PolytopeSpec) -> Result<PolytopicPlant, SynthError> {
+        if spec.vertices.is_empty() {
+            return Err(SynthError::Invalid {
+                path: self.path.clone(),
+                position: locate_field(&self.source, "vertices"),
+                field: "plant.vertices".into(),
+                message: "no vertices given: list at least one (a, b, c, d)".into(),
+            });
+        }
+        let vertices = spec
+            .vertices
+            .iter()
+            .enumerate()
+            .map(|(k, v)| {
+                let g = GeneralizedPlant {
+                    a: v.a.clone(),
+                    b: v.b.clone(),
+                    c: v.c.clone(),
+                    d: v.d.clone(),
+                    nmeas: spec.nmeas,
+                    ncon: spec.ncon,
+                };
+                self.generalized_plant(&g)
+                    .map(|(p, _, _)| p)
+                    .map_err(|e| match e {
+                        SynthError::Shape(mut s) => {
+                            s.field = s.field.replace("plant.", &format!("plant.vertices[{k}]."));
+                            SynthError::Shape(s)
+                        }
+                        SynthError::Invalid {
+                            path,
+                            position,
+                            field,
+                            message,
+                        } => SynthError::Invalid {
+                            path,
+                            position,
+                            field: field.replace("plant.", &format!("plant.vertices[{k}].")),
+                            message,
+                        },
+                        other => other,
+                    })
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(PolytopicPlant {
+            vertices,
+            nmeas: spec.nmeas,
+            ncon: spec.ncon,
+        })
+    }
+
     /// The physical-parameter file this design refers to, if any (resolved relative to the
     /// design file).
     pub fn physical_file(&self) -> Option<PathBuf> {
         let reference = match &self.file.plant {
-            PlantSpec::StateSpace(_) => return None,
+            PlantSpec::StateSpace(_) | PlantSpec::Polytope(_) => return None,
             PlantSpec::MbPd(m) => &m.physical,
             PlantSpec::MbPdHinf(h) => &h.mbpd.physical,
+            PlantSpec::LpvHinf(l) => &l.physical,
         };
         Some(crate::physical::resolve_reference(&self.path, reference))
     }

@@ -81,6 +81,22 @@ pub enum SynthError {
         /// Why.
         source: HinfError,
     },
+    /// Polytopic (LMI) synthesis failed.
+    #[error("{}: polytopic H∞ synthesis failed: {source}", path.display())]
+    Lpv {
+        /// The design file.
+        path: PathBuf,
+        /// Why.
+        source: crate::lpv::LpvError,
+    },
+    /// The LPV/H∞ vertex plants could not be built.
+    #[error("{}: LPV/H∞ design: {source}", path.display())]
+    LpvHinf {
+        /// The design file.
+        path: PathBuf,
+        /// Why.
+        source: crate::lpv_hinf::LpvHinfError,
+    },
 }
 
 /// A matrix whose shape does not fit its role in a design file.

@@ -192,8 +192,15 @@ pub fn generalized_plant(
     kd: &[f64],
     weights: &CheckedWeights,
 ) -> Result<GeneralizedPlant, MbPdHinfError> {
-    let g = error_dynamics(kp, kd)?;
-    let n = kp.len();
+    weighted_plant(&error_dynamics(kp, kd)?, weights)
+}
+
+/// The weighted generalized plant around error dynamics `g` (`Ė = A E + B u`, `y = E`,
+/// N inputs, 2N states): exogenous inputs `w = [d; n]` (d through W_d at the control input,
+/// n through W_n on the measured error), control u, outputs `z = [W_u u; W_e E]`,
+/// `y = E + W_n n`. Shared by the MB-PD/H∞ plant and the LPV vertex plants.
+pub fn weighted_plant(g: &StateSpace, weights: &CheckedWeights) -> Result<GeneralizedPlant, MbPdHinfError> {
+    let n = g.ninputs();
     let sizes = [
         ("W_u", &weights.w_u, n),
         ("W_e", &weights.w_e, 2 * n),

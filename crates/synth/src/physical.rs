@@ -27,6 +27,17 @@ pub enum PhysicalError {
         /// The RON error, with line and column.
         source: Box<ron::error::SpannedError>,
     },
+    /// The description has another number of bodies than the paper's base and two links.
+    #[error(
+        "plant description: {found} bodies given; the model is the paper's base and two links (3 bodies)"
+    )]
+    BodyCount {
+        /// Bodies given.
+        found: usize,
+    },
+    /// The free-floating model rejects the parameters.
+    #[error("plant description: {0}")]
+    Model(#[from] ffsms::ModelError),
     /// A parameter is out of its physical range.
     #[error("plant description: {field} = {value} is invalid: {reason}")]
     Invalid {
@@ -118,6 +129,39 @@ impl PlantDescription {
     /// relative to the design file's directory, or absolute).
     pub fn load_for_design(design_file: &Path, reference: &Path) -> Result<Self, PhysicalError> {
         Self::load(&resolve_reference(design_file, reference))
+    }
+
+    /// ffsms parameters for this description: Table I bodies, Table II panel and the slosh
+    /// data. What the description does not say (the panel and slosh mounts) keeps ffsms's
+    /// defaults ([`ffsms::Parameters::nominal`]); panel and slosh are enabled and counted as
+    /// [`ffsms::MassAccounting::ExtraBodies`]. Only the two-link arm of the paper is supported.
+    pub fn parameters(&self) -> Result<ffsms::Parameters, PhysicalError> {
+        self.validate()?;
+        let [base, l1, l2] = self.bodies.as_slice() else {
+            return Err(PhysicalError::BodyCount {
+                found: self.bodies.len(),
+            });
+        };
+        let mut p = ffsms::Parameters::nominal();
+        p.base.mass = base.m;
+        p.base.inertia = base.inertia;
+        p.base.r0 = base.r;
+        for (link, body) in p.links.iter_mut().zip([l1, l2]) {
+            link.mass = body.m;
+            link.inertia = body.inertia;
+            link.l = body.l.unwrap_or(0.0);
+            link.r = body.r;
+        }
+        p.panel.youngs_modulus = self.panel.e;
+        p.panel.density = self.panel.rho;
+        p.panel.length = self.panel.l;
+        p.panel.width = self.panel.w;
+        p.panel.thickness = self.panel.h;
+        p.slosh.mass = self.slosh.m;
+        p.slosh.stiffness = self.slosh.k;
+        p.slosh.damping = self.slosh.c;
+        p.validate()?;
+        Ok(p)
     }
 
     /// Number of joints `N` (bodies other than the base).

@@ -5,12 +5,13 @@ use std::time::Instant;
 use lti::StateSpace;
 
 use crate::controller_file::{
-    ControllerFile, ControllerKind, FORMAT, GammaTrace, HinfController, MbPdController, MbPdHinfController,
-    PartitionedPlant, Realization,
+    ControllerFile, ControllerKind, FORMAT, GammaTrace, HinfController, LpvHinfController, MbPdController,
+    MbPdHinfController, PartitionedPlant, PolytopicController, Realization, VertexEntry,
 };
 use crate::design::{Design, PlantSpec};
 use crate::error::SynthError;
 use crate::hinf::synthesize;
+use crate::lpv::{PolytopicPlant, synthesize_polytopic};
 use crate::physical::PlantDescription;
 
 /// Synthesises the controller a design asks for. Nothing is written here; an H∞ part is
@@ -46,6 +47,28 @@ pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> 
                 hinf,
             }))
         }
+        PlantSpec::Polytope(spec) => {
+            let plant = design.polytopic_plant(spec)?;
+            ControllerKind::Polytopic(Box::new(polytopic_part(design, &plant)?))
+        }
+        PlantSpec::LpvHinf(spec) => {
+            let model = load_physical(design, &spec.physical)?;
+            let built = spec.design(&model).map_err(|source| SynthError::LpvHinf {
+                path: design.path.clone(),
+                source,
+            })?;
+            let plant = PolytopicPlant {
+                vertices: built.vertices.iter().map(|v| v.plant.clone()).collect(),
+                nmeas: built.vertices[0].nmeas,
+                ncon: built.vertices[0].ncon,
+            };
+            ControllerKind::LpvHinf(Box::new(LpvHinfController {
+                model,
+                psm: built.psm,
+                vertex_theta: built.vertex_theta,
+                polytopic: polytopic_part(design, &plant)?,
+            }))
+        }
     };
     Ok(ControllerFile {
         format: FORMAT.into(),
@@ -61,6 +84,27 @@ fn load_physical(design: &Design, reference: &std::path::Path) -> Result<PlantDe
     PlantDescription::load_for_design(&design.path, reference).map_err(|e| SynthError::MbPd {
         path: design.path.clone(),
         source: crate::mbpd::MbPdError::Physical(e),
+    })
+}
+
+fn polytopic_part(design: &Design, plant: &PolytopicPlant) -> Result<PolytopicController, SynthError> {
+    let d = synthesize_polytopic(plant, &design.file.lpv).map_err(|source| SynthError::Lpv {
+        path: design.path.clone(),
+        source,
+    })?;
+    Ok(PolytopicController {
+        gamma: d.gamma,
+        gamma_opt: d.certificate.gamma_lmi,
+        vertices: plant
+            .vertices
+            .iter()
+            .zip(&d.controllers)
+            .map(|(p, k)| VertexEntry {
+                controller: Realization::of(k),
+                plant: PartitionedPlant::of(p, plant.nmeas, plant.ncon),
+            })
+            .collect(),
+        certificate: d.certificate,
     })
 }
 

@@ -42,7 +42,7 @@ fn mbpd_spec(design: &Design) -> &MbPdSpec {
     match &design.file.plant {
         PlantSpec::MbPd(spec) => spec,
         PlantSpec::MbPdHinf(spec) => &spec.mbpd,
-        PlantSpec::StateSpace(_) => panic!("not an MB-PD design"),
+        _ => panic!("not an MB-PD design"),
     }
 }
 

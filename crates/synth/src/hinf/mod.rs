@@ -19,8 +19,8 @@
 //! A controller whose certificate fails is never returned.
 
 mod assumptions;
-mod central;
-mod normalize;
+pub(crate) mod central;
+pub(crate) mod normalize;
 pub mod riccati_pair;
 
 use lti::interconnect::{Partition, lft_lower};

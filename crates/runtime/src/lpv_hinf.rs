@@ -1,0 +1,403 @@
+//! The LPV/H∞ law (34)–(39): vertex H∞ controllers blended on line by the polytopic
+//! coordinates (37)–(38) of the measured scheduling parameters.
+//!
+//! At every sample the law evaluates ρ₁…ρ₈ of (48) at the measured state x = [q; q̇], maps
+//! them to m reduced parameters θ ([`SchedulingMap`], the PSM map of the design), and writes
+//! θ as a convex combination of the 2^m corners Π_k of the box of θ
+//! ([`polytopic_coordinates`]). The vertex controllers are blended with these weights a_k
+//! (36), and the torque (39) is formed with the nominal inertia Ĥ(q).
+//!
+//! **Discretisation.** The vertex controllers come from one common closed-loop Lyapunov
+//! matrix, so they share one state coordinate system; only then is blending their matrices
+//! meaningful. Each is discretised once, at construction, by zero-order hold
+//! ([`lti::discretize::zoh`]). The ZOH state is the continuous state at the samples,
+//! `x_c[k] = x_c(kT)`, for every vertex alike, so the discrete realizations can be blended as
+//! the continuous ones are. Tustin's would not: its discrete state `w = (I − A T/2) x_c −
+//! (T/2) B y` is a different coordinate system for every vertex (A, B), so the blend would add
+//! up differently defined states. Tustin also maps very stiff poles, which LMI-based vertex
+//! designs produce (e.g. −2·10⁷ rad/s), to z ≈ −1 at T = 1 ms (z = −0.9998, a barely damped
+//! sign alternation), where ZOH maps them to e^{−2·10⁴} ≈ 0.
+//!
+//! **Non-finite input.** As [`ControlLaw`] says, non-finite measurements give non-finite
+//! torques. If ρ cannot be computed at all (Ĥ(q) singular), `step` returns NaN torques, sets
+//! θ and the weights to NaN and leaves the controller state as it was.
+
+use ffsms::{QuasiLpv, ReducedModel};
+use lti::StateSpace;
+use lti::discretize::{DiscreteStateSpace, DiscretizeError, zoh};
+use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
+
+use crate::nominal::JOINTS;
+use crate::{ControlLaw, JointMeasurement, JointReference, RuntimeError};
+
+/// Number of scheduling parameters ρ₁…ρ₈ of (48).
+const RHO: usize = 8;
+
+/// Controller inputs: the error `e = x_d − x`, 2N values.
+const INPUTS: usize = 2 * JOINTS;
+
+/// The PSM map from ρ (the 8 values of (48)) to the m reduced scheduling parameters θ, and the
+/// box of θ whose 2^m corners are the vertices Π_k of (37).
+///
+/// `θ_j = Σᵢ directions[j][i] · (ρᵢ − means[i]) / scales[i]`, summed over the non-constant
+/// components i only: ρᵢ listed as constant contribute 0.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SchedulingMap {
+    means: [f64; RHO],
+    scales: [f64; RHO],
+    constant: [bool; RHO],
+    directions: Vec<[f64; RHO]>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl SchedulingMap {
+    /// The map with these centring `means` and `scales` of ρ (8 each), the 0-based indices of
+    /// the `constant` components, m `directions` of 8 entries each (1 ≤ m ≤ 8), and the box
+    /// `lower < upper` of θ (m entries each).
+    ///
+    /// Every number must be finite, and the scales of the non-constant components positive.
+    pub fn new(
+        means: &[f64],
+        scales: &[f64],
+        constant: &[usize],
+        directions: &[Vec<f64>],
+        lower: &[f64],
+        upper: &[f64],
+    ) -> Result<Self, RuntimeError> {
+        let m = directions.len();
+        if !(1..=RHO).contains(&m) {
+            return Err(RuntimeError::SchedulingOrder { found: m, max: RHO });
+        }
+        let means = fixed("means", means)?;
+        let scales = fixed("scales", scales)?;
+        let directions = directions
+            .iter()
+            .enumerate()
+            .map(|(direction, d)| {
+                d.as_slice()
+                    .try_into()
+                    .map_err(|_| RuntimeError::DirectionLength {
+                        direction,
+                        expected: RHO,
+                        found: d.len(),
+                    })
+            })
+            .collect::<Result<Vec<[f64; RHO]>, _>>()?;
+        for (what, side) in [("lower", lower), ("upper", upper)] {
+            if side.len() != m {
+                return Err(RuntimeError::SchedulingLength {
+                    what,
+                    expected: m,
+                    found: side.len(),
+                });
+            }
+        }
+        let mut is_constant = [false; RHO];
+        for &index in constant {
+            *is_constant
+                .get_mut(index)
+                .ok_or(RuntimeError::ConstantIndex { index, count: RHO })? = true;
+        }
+        finite("scheduling mean", &means)?;
+        finite("scheduling scale", &scales)?;
+        finite("scheduling direction entry", directions.iter().flatten())?;
+        finite("lower bound of θ", lower)?;
+        finite("upper bound of θ", upper)?;
+        if let Some((index, &value)) = scales
+            .iter()
+            .enumerate()
+            .find(|&(i, &s)| !is_constant[i] && s <= 0.0)
+        {
+            return Err(RuntimeError::SchedulingScale { index, value });
+        }
+        if let Some((index, (&lo, &hi))) = lower.iter().zip(upper).enumerate().find(|(_, (lo, hi))| lo >= hi)
+        {
+            return Err(RuntimeError::SchedulingBox {
+                index,
+                lower: lo,
+                upper: hi,
+            });
+        }
+        Ok(Self {
+            means,
+            scales,
+            constant: is_constant,
+            directions,
+            lower: lower.to_vec(),
+            upper: upper.to_vec(),
+        })
+    }
+
+    /// The number m of reduced scheduling parameters θ; the polytope (37) has 2^m vertices.
+    pub fn order(&self) -> usize {
+        self.directions.len()
+    }
+
+    /// The lower corner of the box of θ (the vertex Π of (37) with every bit clear).
+    pub fn lower(&self) -> &[f64] {
+        &self.lower
+    }
+
+    /// The upper corner of the box of θ (the vertex Π of (37) with every bit set).
+    pub fn upper(&self) -> &[f64] {
+        &self.upper
+    }
+
+    /// Writes θ(ρ) into `theta`, which must have m entries (otherwise it is filled with NaN).
+    /// Not clamped to the box. Does not allocate.
+    pub fn theta_into(&self, rho: &[f64; RHO], theta: &mut [f64]) {
+        if theta.len() != self.order() {
+            theta.fill(f64::NAN);
+            return;
+        }
+        // Constant components keep z_i = 0, so they contribute exactly 0 (directions are finite).
+        let mut z = [0.0; RHO];
+        for (i, zi) in z.iter_mut().enumerate() {
+            if !self.constant[i] {
+                *zi = (rho[i] - self.means[i]) / self.scales[i];
+            }
+        }
+        for (t, d) in theta.iter_mut().zip(&self.directions) {
+            *t = d.iter().zip(&z).map(|(di, zi)| di * zi).sum();
+        }
+    }
+}
+
+fn fixed(what: &'static str, values: &[f64]) -> Result<[f64; RHO], RuntimeError> {
+    values.try_into().map_err(|_| RuntimeError::SchedulingLength {
+        what,
+        expected: RHO,
+        found: values.len(),
+    })
+}
+
+fn finite<'a>(what: &'static str, values: impl IntoIterator<Item = &'a f64>) -> Result<(), RuntimeError> {
+    match values.into_iter().find(|v| !v.is_finite()) {
+        Some(&value) => Err(RuntimeError::NonFinite { what, value }),
+        None => Ok(()),
+    }
+}
+
+/// `value` limited to `[lower, upper]`; NaN stays NaN, and nothing panics for an empty box.
+fn clamp(value: f64, lower: f64, upper: f64) -> f64 {
+    if value < lower {
+        lower
+    } else if value > upper {
+        upper
+    } else {
+        value
+    }
+}
+
+/// The polytopic coordinates a_k of (37)–(38) of θ in the box `[lower, upper]`, multilinear
+/// interpolation. θ is first clamped to the box.
+///
+/// With t_j = (θ_j − lower_j)/(upper_j − lower_j), vertex k (k = 0..2^m) gets
+/// a_k = Π_j (t_j if bit j of k is set else 1 − t_j): bit j set means θ_j = upper_j at the
+/// vertex Π_k. Then a_k ≥ 0, Σ a_k = 1 (38) and Σ a_k Π_k = θ (37) for θ in the box.
+///
+/// `lower` and `upper` must have m = `theta.len()` entries with lower < upper, and `a` 2^m
+/// entries; with other lengths `a` is filled with NaN. A NaN in θ gives NaN weights. Does not
+/// allocate.
+pub fn polytopic_coordinates(theta: &[f64], lower: &[f64], upper: &[f64], a: &mut [f64]) {
+    let m = theta.len();
+    let vertices = u32::try_from(m).ok().and_then(|m| 1usize.checked_shl(m));
+    if lower.len() != m || upper.len() != m || vertices != Some(a.len()) {
+        a.fill(f64::NAN);
+        return;
+    }
+    // After dimension j, a[..2^(j+1)] holds the products over dimensions 0..=j.
+    a[0] = 1.0;
+    for (j, ((&th, &lo), &hi)) in theta.iter().zip(lower).zip(upper).enumerate() {
+        let t = (clamp(th, lo, hi) - lo) / (hi - lo);
+        let (clear, set) = a[..2 << j].split_at_mut(1 << j);
+        for (c, s) in clear.iter_mut().zip(set) {
+            *s = *c * t;
+            *c *= 1.0 - t;
+        }
+    }
+}
+
+/// The LPV/H∞ law (34)–(39).
+///
+/// With x = [q; q̇], x_d = [q_d; q̇_d] and the error `y = e = x_d − x`, the vertex controllers
+/// K_k (discretised by ZOH, see the module documentation) are blended by the polytopic
+/// coordinates a_k of θ(ρ(x)) (36):
+/// `x_c[k+1] = Σ a_k (A_k x_c + B_k e)`, `u_K = Σ a_k (C_k x_c + D_k e)`, and the torque is
+///
+/// `τ = Ĥ(q) (q̈_d − A_low(ρ) x_d + u_K)` (39),
+///
+/// where A_low(ρ) = [ρ₁ ρ₂ ρ₃ ρ₄; ρ₅ ρ₆ ρ₇ ρ₈] is the lower block of A(ρ) (48). On the nominal
+/// model, A_low(ρ(x)) x = −Ĥ⁻¹ (ĉ_h + ĝ_h) (26)–(28), so q̈ = A_low(ρ) x + Ĥ⁻¹ τ
+/// = q̈_d + A_low(ρ) (x − x_d) + u_K: the feedforward makes the nominal error dynamics exactly
+/// `ė = A(ρ(x)) e − B u_K` with B = [0; I] (29), the plant the vertex controllers are
+/// designed for.
+///
+/// If ρ cannot be computed (Ĥ(q) singular, which takes an absurd q), the torques, θ and the
+/// weights are NaN and the controller state is not advanced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LpvHinfLaw {
+    model: ReducedModel,
+    lpv: QuasiLpv,
+    map: SchedulingMap,
+    order: usize,
+    /// One `[A_k B_k; C_k D_k]` per vertex, (n + N) × (n + 2N).
+    stacked: Vec<DMatrix<f64>>,
+    /// `[x_c; e]`.
+    state_input: DVector<f64>,
+    /// `Σ a_k [A_k B_k; C_k D_k] [x_c; e]` = `[x_c[k+1]; u_K]`.
+    blended: DVector<f64>,
+    theta: Vec<f64>,
+    weights: Vec<f64>,
+}
+
+impl LpvHinfLaw {
+    /// The law with the nominal reduced `model` at angular momentum `h_cm` (N m s), the
+    /// scheduling `map`, and its 2^m continuous vertex controllers `vertices` (inputs
+    /// e = x_d − x, outputs u_K; vertex k at the corner Π_k of [`polytopic_coordinates`]),
+    /// discretised by ZOH at the control period `dt` (s).
+    ///
+    /// Fails if `h_cm` is not finite, `dt` is not positive and finite, the number of vertices
+    /// is not 2^m, a vertex does not have 2N inputs and N outputs or not the order of vertex 0
+    /// (0 is allowed: static gains), or a discretised entry is not finite.
+    pub fn new(
+        model: ReducedModel,
+        h_cm: f64,
+        map: SchedulingMap,
+        vertices: &[StateSpace],
+        dt: f64,
+    ) -> Result<Self, RuntimeError> {
+        if !h_cm.is_finite() {
+            return Err(RuntimeError::NonFinite {
+                what: "h_cm",
+                value: h_cm,
+            });
+        }
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(DiscretizeError::SamplePeriod { dt }.into());
+        }
+        let m = map.order();
+        let expected = 1 << m;
+        if vertices.len() != expected {
+            return Err(RuntimeError::VertexCount {
+                order: m,
+                expected,
+                found: vertices.len(),
+            });
+        }
+        let order = vertices.first().map_or(0, StateSpace::nstates);
+        for (vertex, k) in vertices.iter().enumerate() {
+            if k.ninputs() != INPUTS || k.noutputs() != JOINTS {
+                return Err(RuntimeError::VertexShape {
+                    vertex,
+                    expected_inputs: INPUTS,
+                    expected_outputs: JOINTS,
+                    found_inputs: k.ninputs(),
+                    found_outputs: k.noutputs(),
+                });
+            }
+            if k.nstates() != order {
+                return Err(RuntimeError::VertexOrder {
+                    vertex,
+                    expected: order,
+                    found: k.nstates(),
+                });
+            }
+        }
+        let stacked = vertices
+            .iter()
+            .map(|k| Ok(stack(&zoh(k, dt)?)))
+            .collect::<Result<Vec<_>, RuntimeError>>()?;
+        finite("discretised vertex controller entry", stacked.iter().flatten())?;
+        Ok(Self {
+            model,
+            lpv: QuasiLpv::new(model, h_cm),
+            order,
+            stacked,
+            state_input: DVector::zeros(order + INPUTS),
+            blended: DVector::zeros(order + JOINTS),
+            theta: vec![0.0; m],
+            weights: vec![0.0; expected],
+            map,
+        })
+    }
+
+    /// The polytopic coordinates a_k (37)–(38) of the last step, one per vertex (zero before
+    /// the first step).
+    pub fn vertex_weights(&self) -> &[f64] {
+        &self.weights
+    }
+
+    /// θ of the last step, clamped to the box of the map (zero before the first step).
+    pub fn theta(&self) -> &[f64] {
+        &self.theta
+    }
+
+    fn fail(&mut self) -> Vector2<f64> {
+        self.theta.fill(f64::NAN);
+        self.weights.fill(f64::NAN);
+        Vector2::repeat(f64::NAN)
+    }
+}
+
+/// `[A B; C D]` of a discrete realization.
+fn stack(system: &DiscreteStateSpace) -> DMatrix<f64> {
+    let (n, m, p) = (system.nstates(), system.ninputs(), system.noutputs());
+    DMatrix::from_fn(n + p, n + m, |i, j| {
+        let (block, r, c) = match (i < n, j < n) {
+            (true, true) => (system.a(), i, j),
+            (true, false) => (system.b(), i, j - n),
+            (false, true) => (system.c(), i - n, j),
+            (false, false) => (system.d(), i - n, j - n),
+        };
+        block[(r, c)]
+    })
+}
+
+impl ControlLaw for LpvHinfLaw {
+    fn step(&mut self, measurement: &JointMeasurement, reference: &JointReference) -> Vector2<f64> {
+        let x = Vector4::new(
+            measurement.q[0],
+            measurement.q[1],
+            measurement.qd[0],
+            measurement.qd[1],
+        );
+        let x_d = Vector4::new(reference.q[0], reference.q[1], reference.qd[0], reference.qd[1]);
+        let Ok(rho) = self.lpv.scheduling_parameters(&x) else {
+            return self.fail();
+        };
+        self.map.theta_into(&rho.into(), &mut self.theta);
+        for ((t, &lo), &hi) in self.theta.iter_mut().zip(&self.map.lower).zip(&self.map.upper) {
+            *t = clamp(*t, lo, hi);
+        }
+        polytopic_coordinates(&self.theta, &self.map.lower, &self.map.upper, &mut self.weights);
+
+        let n = self.order;
+        self.state_input.rows_mut(n, INPUTS).copy_from(&(x_d - x));
+        self.blended.fill(0.0);
+        for (vertex, &a) in self.stacked.iter().zip(&self.weights) {
+            if a != 0.0 {
+                self.blended.gemv(a, vertex, &self.state_input, 1.0);
+            }
+        }
+        self.state_input
+            .rows_mut(0, n)
+            .copy_from(&self.blended.rows(0, n));
+        let u_k = Vector2::new(self.blended[n], self.blended[n + 1]);
+
+        let a_low = Matrix2x4::new(rho[0], rho[1], rho[2], rho[3], rho[4], rho[5], rho[6], rho[7]);
+        self.model.reduced_inertia(&measurement.q) * (reference.qdd - a_low * x_d + u_k)
+    }
+
+    /// Zeroes the controller state (and θ and the weights, as before the first step).
+    fn reset(&mut self) {
+        self.state_input.fill(0.0);
+        self.theta.fill(0.0);
+        self.weights.fill(0.0);
+    }
+
+    fn kind(&self) -> &'static str {
+        "lpv_hinf"
+    }
+}

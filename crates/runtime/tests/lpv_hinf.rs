@@ -1,0 +1,548 @@
+//! The LPV/H∞ law (34)–(39): the polytopic coordinates (37)–(38) checked against the box's
+//! corners, the PSM map against a hand computation, the blend (36) against the single-model
+//! `DiscreteController`, and the feedforward of (39) against the forward dynamics (1).
+
+use ffsms::{Parameters, QuasiLpv, ReducedModel};
+use lti::discretize::DiscretizeError;
+use lti::{Matrix, StateSpace};
+use nalgebra::{Matrix2x4, Vector2, Vector4};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use runtime::{
+    ControlLaw, DiscreteController, Discretisation, JointMeasurement, JointReference, LpvHinfLaw,
+    RuntimeError, SchedulingMap, polytopic_coordinates,
+};
+
+const H_CM: f64 = 25.0;
+const DT: f64 = 1e-3;
+
+fn model() -> ReducedModel {
+    ReducedModel::new(&Parameters::nominal()).unwrap()
+}
+
+/// Corner k of the box: bit j of k set means upper_j.
+fn corner(k: usize, lower: &[f64], upper: &[f64]) -> Vec<f64> {
+    (0..lower.len())
+        .map(|j| if k >> j & 1 == 1 { upper[j] } else { lower[j] })
+        .collect()
+}
+
+fn random_box(rng: &mut ChaCha8Rng, m: usize) -> (Vec<f64>, Vec<f64>) {
+    let lower: Vec<f64> = (0..m).map(|_| rng.random_range(-10.0..10.0)).collect();
+    let upper = lower.iter().map(|lo| lo + rng.random_range(1e-3..20.0)).collect();
+    (lower, upper)
+}
+
+#[test]
+fn polytopic_coordinates_are_convex_and_reproduce_theta() {
+    let mut rng = ChaCha8Rng::seed_from_u64(37);
+    for m in 1..=5 {
+        for _ in 0..200 {
+            let (lower, upper) = random_box(&mut rng, m);
+            let theta: Vec<f64> = lower
+                .iter()
+                .zip(&upper)
+                .map(|(&lo, &hi)| rng.random_range(lo..=hi))
+                .collect();
+            let mut a = vec![0.0; 1 << m];
+            polytopic_coordinates(&theta, &lower, &upper, &mut a);
+            assert!(a.iter().all(|&ak| ak >= 0.0), "{a:?}");
+            let sum: f64 = a.iter().sum();
+            assert!((sum - 1.0).abs() <= 1e-14, "m = {m}: Σ a = {sum}");
+            for (j, &th) in theta.iter().enumerate() {
+                let reproduced: f64 = a
+                    .iter()
+                    .enumerate()
+                    .map(|(k, ak)| ak * corner(k, &lower, &upper)[j])
+                    .sum();
+                assert!(
+                    (reproduced - th).abs() <= 1e-12,
+                    "m = {m}, θ_{j}: {reproduced} vs {th}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn at_a_vertex_exactly_one_weight_is_one() {
+    let mut rng = ChaCha8Rng::seed_from_u64(38);
+    for m in 1..=5 {
+        let (lower, upper) = random_box(&mut rng, m);
+        for k in 0..1 << m {
+            let mut a = vec![f64::NAN; 1 << m];
+            polytopic_coordinates(&corner(k, &lower, &upper), &lower, &upper, &mut a);
+            for (i, &ai) in a.iter().enumerate() {
+                assert_eq!(ai, if i == k { 1.0 } else { 0.0 }, "m = {m}, vertex {k}: {a:?}");
+            }
+        }
+    }
+}
+
+#[test]
+fn theta_outside_the_box_is_clamped() {
+    let (lower, upper) = ([-1.0, 0.0, 2.0], [1.0, 4.0, 3.0]);
+    let mut outside = [0.0; 8];
+    let mut clamped = [0.0; 8];
+    polytopic_coordinates(&[5.0, 1.0, -7.0], &lower, &upper, &mut outside);
+    polytopic_coordinates(&[1.0, 1.0, 2.0], &lower, &upper, &mut clamped);
+    assert_eq!(outside, clamped);
+    // Beyond a corner in every direction: that corner's weight is 1.
+    polytopic_coordinates(&[-3.0, 9.0, 1e300], &lower, &upper, &mut outside);
+    assert_eq!(outside, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+}
+
+#[test]
+fn polytopic_coordinates_with_inconsistent_lengths_are_nan() {
+    let mut a = [0.0; 4];
+    polytopic_coordinates(&[0.5, 0.5], &[0.0], &[1.0, 1.0], &mut a);
+    assert!(a.iter().all(|v| v.is_nan()));
+    let mut a = [0.0; 3];
+    polytopic_coordinates(&[0.5, 0.5], &[0.0, 0.0], &[1.0, 1.0], &mut a);
+    assert!(a.iter().all(|v| v.is_nan()));
+    let mut a = [0.0; 2];
+    polytopic_coordinates(&[f64::NAN], &[0.0], &[1.0], &mut a);
+    assert!(a.iter().all(|v| v.is_nan()));
+}
+
+fn unit(i: usize) -> Vec<f64> {
+    (0..8).map(|k| if k == i { 1.0 } else { 0.0 }).collect()
+}
+
+#[test]
+fn scheduling_map_matches_a_hand_computation() {
+    let means = [1.0, 2.0, 0.0, 0.0, 5.0, 0.0, 0.0, -1.0];
+    let scales = [2.0, 4.0, 1.0, 1.0, 0.5, 0.0, 1.0, 10.0];
+    let directions = vec![
+        vec![1.0, 1.0, 0.0, 0.0, 0.0, 7.0, 0.0, 0.0],
+        vec![0.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, -1.0],
+    ];
+    let map = SchedulingMap::new(&means, &scales, &[5], &directions, &[-1.0, -1.0], &[1.0, 1.0]).unwrap();
+    assert_eq!(map.order(), 2);
+    assert_eq!(map.lower(), [-1.0, -1.0]);
+    assert_eq!(map.upper(), [1.0, 1.0]);
+    let rho = [3.0, 4.0, 100.0, 100.0, 6.0, 1e9, 100.0, 9.0];
+    let mut theta = [0.0; 2];
+    map.theta_into(&rho, &mut theta);
+    // θ₁ = (3 − 1)/2 + (4 − 2)/4 = 1.5 (ρ₆ is constant); θ₂ = 2 (6 − 5)/0.5 − (9 + 1)/10 = 3.
+    assert_eq!(theta, [1.5, 3.0]);
+    let mut wrong = [0.0; 3];
+    map.theta_into(&rho, &mut wrong);
+    assert!(wrong.iter().all(|v| v.is_nan()));
+}
+
+/// The arguments of `SchedulingMap::new`, valid until a test spoils one.
+#[derive(Clone)]
+struct MapData {
+    means: Vec<f64>,
+    scales: Vec<f64>,
+    constant: Vec<usize>,
+    directions: Vec<Vec<f64>>,
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+}
+
+impl MapData {
+    fn ok() -> Self {
+        Self {
+            means: vec![0.0; 8],
+            scales: vec![1.0; 8],
+            constant: vec![2],
+            directions: vec![unit(0), unit(1)],
+            lower: vec![-1.0, -1.0],
+            upper: vec![1.0, 1.0],
+        }
+    }
+
+    fn build(&self) -> Result<SchedulingMap, RuntimeError> {
+        SchedulingMap::new(
+            &self.means,
+            &self.scales,
+            &self.constant,
+            &self.directions,
+            &self.lower,
+            &self.upper,
+        )
+    }
+}
+
+#[test]
+fn scheduling_map_rejects_bad_data() {
+    assert!(MapData::ok().build().is_ok());
+    let mut d = MapData::ok();
+    d.means.pop();
+    assert!(matches!(
+        d.build(),
+        Err(RuntimeError::SchedulingLength {
+            what: "means",
+            expected: 8,
+            found: 7
+        })
+    ));
+    let mut d = MapData::ok();
+    d.scales.push(1.0);
+    assert!(matches!(
+        d.build(),
+        Err(RuntimeError::SchedulingLength {
+            what: "scales",
+            found: 9,
+            ..
+        })
+    ));
+    let mut d = MapData::ok();
+    d.directions[1].pop();
+    assert!(matches!(
+        d.build(),
+        Err(RuntimeError::DirectionLength {
+            direction: 1,
+            expected: 8,
+            found: 7
+        })
+    ));
+    for m in [0, 9] {
+        let mut d = MapData::ok();
+        d.directions = vec![unit(0); m];
+        assert!(matches!(
+            d.build(),
+            Err(RuntimeError::SchedulingOrder { found, max: 8 }) if found == m
+        ));
+    }
+    let mut d = MapData::ok();
+    d.lower.push(0.0);
+    assert!(matches!(
+        d.build(),
+        Err(RuntimeError::SchedulingLength {
+            what: "lower",
+            expected: 2,
+            found: 3
+        })
+    ));
+    let mut d = MapData::ok();
+    d.upper.pop();
+    assert!(matches!(
+        d.build(),
+        Err(RuntimeError::SchedulingLength { what: "upper", .. })
+    ));
+    for (lo, hi) in [(1.0, 1.0), (2.0, 1.0)] {
+        let mut d = MapData::ok();
+        d.lower[1] = lo;
+        d.upper[1] = hi;
+        assert!(matches!(
+            d.build(),
+            Err(RuntimeError::SchedulingBox { index: 1, .. })
+        ));
+    }
+    let mut d = MapData::ok();
+    d.constant.push(8);
+    assert!(matches!(
+        d.build(),
+        Err(RuntimeError::ConstantIndex { index: 8, count: 8 })
+    ));
+    for bad in [0.0, -1.0] {
+        let mut d = MapData::ok();
+        d.scales[4] = bad;
+        assert!(matches!(
+            d.build(),
+            Err(RuntimeError::SchedulingScale { index: 4, .. })
+        ));
+        // A constant component's scale is not used.
+        let mut d = MapData::ok();
+        d.scales[2] = bad;
+        assert!(d.build().is_ok());
+    }
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut cases = vec![MapData::ok(); 5];
+        cases[0].means[3] = bad;
+        cases[1].scales[3] = bad;
+        cases[2].directions[0][3] = bad;
+        cases[3].lower[0] = bad;
+        cases[4].upper[0] = bad;
+        for d in &cases {
+            assert!(matches!(d.build(), Err(RuntimeError::NonFinite { .. })));
+        }
+    }
+}
+
+/// ρ at the measured state of `m`.
+fn rho(m: &JointMeasurement) -> [f64; 8] {
+    let x = Vector4::new(m.q[0], m.q[1], m.qd[0], m.qd[1]);
+    QuasiLpv::new(model(), H_CM)
+        .scheduling_parameters(&x)
+        .unwrap()
+        .into()
+}
+
+fn a_low(rho: &[f64; 8]) -> Matrix2x4<f64> {
+    Matrix2x4::from_row_slice(rho)
+}
+
+fn measurement(q1: f64) -> JointMeasurement {
+    JointMeasurement {
+        q: Vector2::new(q1, 1.05),
+        qd: Vector2::new(0.01, -0.02),
+    }
+}
+
+fn reference(k: usize) -> JointReference {
+    let t = k as f64 * DT;
+    JointReference {
+        q: Vector2::new(-0.25 + 0.1 * t, 1.06 - 0.05 * t * t),
+        qd: Vector2::new(0.1, -0.1 * t),
+        qdd: Vector2::new(0.0, -0.1),
+    }
+}
+
+/// A map with θ = 0 at `center`: the first m of ρ₁ + ρ₂, ρ₄, ρ₇, ρ₈, each ρᵢ scaled by 5 % of its
+/// value at the centre, in the box [−1, 1]^m; ρ₆ is marked constant.
+fn map_around(center: &[f64; 8], m: usize) -> SchedulingMap {
+    let scales: Vec<f64> = center.iter().map(|r| 0.05 * r.abs().max(1e-9)).collect();
+    let directions = [
+        vec![1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+        unit(3),
+        unit(6),
+        unit(7),
+    ];
+    SchedulingMap::new(
+        center,
+        &scales,
+        &[5],
+        &directions[..m],
+        &vec![-1.0; m],
+        &vec![1.0; m],
+    )
+    .unwrap()
+}
+
+fn static_gain(d: [[f64; 4]; 2]) -> StateSpace {
+    StateSpace::gain(Matrix::from_fn(2, 4, |i, j| d[i][j]))
+}
+
+fn third_order() -> StateSpace {
+    StateSpace::from_rows(
+        &[
+            vec![0.0, 1.0, 0.0],
+            vec![-25.0, -3.0, 0.5],
+            vec![0.0, 0.0, -216.0],
+        ],
+        &[vec![0.0; 4], vec![1.0, 0.0, 0.3, 0.0], vec![0.0, -2.0, 0.0, 1.0]],
+        &[vec![25.0, 0.0, 1.0], vec![0.0, 4.0, 40.0]],
+        &[vec![0.7, 0.0, 0.0, 0.1], vec![0.0, 0.2, -0.3, 0.0]],
+    )
+    .unwrap()
+}
+
+#[test]
+fn identical_vertices_blend_to_the_single_discrete_controller() {
+    let centre = rho(&measurement(-0.26));
+    let k = third_order();
+    let zero = static_gain([[0.0; 4]; 2]);
+    let mut law = LpvHinfLaw::new(model(), H_CM, map_around(&centre, 2), &vec![k.clone(); 4], DT).unwrap();
+    let mut feedforward = LpvHinfLaw::new(model(), H_CM, map_around(&centre, 2), &vec![zero; 4], DT).unwrap();
+    let mut single = DiscreteController::new(&k, DT, Discretisation::Zoh).unwrap();
+    let (mut interior, mut clamped) = (0, 0);
+    for step in 0..2000 {
+        // q₁ sweeps ±0.06 rad: θ crosses the box and leaves it.
+        let m = measurement(-0.26 + 0.06 * (step as f64 * 0.005).sin());
+        let r = reference(step);
+        let h_inv = model().reduced_inertia(&m.q).try_inverse().unwrap();
+        let u_k = h_inv * (law.step(&m, &r) - feedforward.step(&m, &r));
+        let (e, e_dot) = r.error(&m);
+        let expected = single.step(&Vector4::new(e[0], e[1], e_dot[0], e_dot[1]));
+        assert!(
+            (u_k - expected).norm() <= 1e-12 * expected.norm().max(1.0),
+            "step {step}: {u_k} vs {expected}"
+        );
+        if law.theta().iter().all(|t| t.abs() < 1.0) {
+            interior += 1;
+        } else {
+            clamped += 1;
+        }
+        assert_eq!(law.vertex_weights().len(), 4);
+    }
+    assert!(
+        interior > 100 && clamped > 100,
+        "{interior} interior, {clamped} clamped"
+    );
+}
+
+#[test]
+fn the_feedforward_makes_the_nominal_error_dynamics_exact() {
+    let model = model();
+    let mut rng = ChaCha8Rng::seed_from_u64(39);
+    let centre = rho(&measurement(-0.26));
+    let zero = static_gain([[0.0; 4]; 2]);
+    let mut law = LpvHinfLaw::new(model, H_CM, map_around(&centre, 1), &[zero.clone(), zero], DT).unwrap();
+    let mut v = |s: f64| Vector2::new(rng.random_range(-s..s), rng.random_range(-s..s));
+    for _ in 0..200 {
+        let m = JointMeasurement {
+            q: v(3.0),
+            qd: v(0.5),
+        };
+        let r = JointReference {
+            q: m.q + v(0.2),
+            qd: m.qd + v(0.1),
+            qdd: v(0.1),
+        };
+        let tau = law.step(&m, &r);
+        let qdd = model.joint_accelerations(H_CM, &m.q, &m.qd, &tau).unwrap();
+        let (e, e_dot) = r.error(&m);
+        let expected = a_low(&rho(&m)) * Vector4::new(e[0], e[1], e_dot[0], e_dot[1]);
+        let err = (r.qdd - qdd - expected).norm();
+        assert!(err <= 1e-12, "{err:e} at q = {}, q̇ = {}", m.q, m.qd);
+    }
+}
+
+#[test]
+fn the_midpoint_of_two_vertices_averages_their_outputs() {
+    let m = measurement(-0.26);
+    let r = reference(0);
+    let map = || map_around(&rho(&m), 1);
+    let k0 = static_gain([[1.0, 0.0, 0.5, 0.0], [0.0, 2.0, 0.0, 0.7]]);
+    let k1 = static_gain([[-3.0, 0.4, 0.0, 1.0], [0.2, 5.0, -1.0, 0.0]]);
+    let first = |vertices: &[StateSpace]| {
+        let mut law = LpvHinfLaw::new(model(), H_CM, map(), vertices, DT).unwrap();
+        let tau = law.step(&m, &r);
+        (tau, law.vertex_weights().to_vec())
+    };
+    let (mixed, weights) = first(&[k0.clone(), k1.clone()]);
+    assert_eq!(weights, [0.5, 0.5]);
+    let (tau0, _) = first(&[k0.clone(), k0]);
+    let (tau1, _) = first(&[k1.clone(), k1]);
+    let average = (tau0 + tau1) / 2.0;
+    assert!(
+        (mixed - average).norm() <= 1e-12 * average.norm(),
+        "{mixed} vs {average}"
+    );
+    assert!((tau0 - tau1).norm() > 1e-3 * average.norm());
+}
+
+#[test]
+fn reset_restarts_and_nan_input_gives_nan_torques() {
+    let m = measurement(-0.26);
+    let mut law = LpvHinfLaw::new(
+        model(),
+        H_CM,
+        map_around(&rho(&m), 2),
+        &vec![third_order(); 4],
+        DT,
+    )
+    .unwrap();
+    assert_eq!(law.kind(), "lpv_hinf");
+    let first: Vec<_> = (0..20).map(|k| law.step(&m, &reference(k))).collect();
+    law.reset();
+    assert_eq!(law.theta(), [0.0, 0.0]);
+    let again: Vec<_> = (0..20).map(|k| law.step(&m, &reference(k))).collect();
+    assert_eq!(first, again);
+    let mut bad = m;
+    bad.qd[1] = f64::NAN;
+    assert!(law.step(&bad, &reference(0)).iter().all(|t| !t.is_finite()));
+}
+
+#[test]
+fn construction_rejects_bad_data() {
+    let centre = rho(&measurement(-0.26));
+    let k = third_order();
+    let build = |m: usize, vertices: &[StateSpace], h_cm: f64, dt: f64| {
+        LpvHinfLaw::new(model(), h_cm, map_around(&centre, m), vertices, dt)
+    };
+    assert!(build(2, &vec![k.clone(); 4], H_CM, DT).is_ok());
+    assert!(matches!(
+        build(2, &vec![k.clone(); 3], H_CM, DT),
+        Err(RuntimeError::VertexCount {
+            order: 2,
+            expected: 4,
+            found: 3
+        })
+    ));
+    let err = build(3, &vec![k.clone(); 4], H_CM, DT).unwrap_err().to_string();
+    assert!(err.contains('4') && err.contains('8'), "{err}");
+
+    let two_inputs = StateSpace::from_rows(
+        &[vec![-1.0]],
+        &[vec![1.0, 0.0]],
+        &[vec![1.0], vec![1.0]],
+        &[vec![0.0; 2], vec![0.0; 2]],
+    )
+    .unwrap();
+    assert!(matches!(
+        build(1, &[k.clone(), two_inputs], H_CM, DT),
+        Err(RuntimeError::VertexShape {
+            vertex: 1,
+            expected_inputs: 4,
+            expected_outputs: 2,
+            found_inputs: 2,
+            found_outputs: 2
+        })
+    ));
+    let static_k = static_gain([[1.0; 4]; 2]);
+    assert!(matches!(
+        build(1, &[k.clone(), static_k.clone()], H_CM, DT),
+        Err(RuntimeError::VertexOrder {
+            vertex: 1,
+            expected: 3,
+            found: 0
+        })
+    ));
+    assert!(build(1, &[static_k.clone(), static_k], H_CM, DT).is_ok());
+    for dt in [0.0, -1e-3, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            build(1, &[k.clone(), k.clone()], H_CM, dt),
+            Err(RuntimeError::Discretisation(DiscretizeError::SamplePeriod { .. }))
+        ));
+    }
+    for h_cm in [f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            build(1, &[k.clone(), k.clone()], h_cm, DT),
+            Err(RuntimeError::NonFinite { what: "h_cm", .. })
+        ));
+    }
+    // e^{1e6 · 1 s} overflows: the matrix exponential of ZOH reports it.
+    let explosive = StateSpace::from_rows(
+        &[vec![1e6]],
+        &[vec![1.0, 0.0, 0.0, 0.0]],
+        &[vec![1.0], vec![0.0]],
+        &[vec![0.0; 4], vec![0.0; 4]],
+    )
+    .unwrap();
+    assert!(matches!(
+        build(1, &[explosive.clone(), explosive], H_CM, 1.0),
+        Err(RuntimeError::Discretisation(DiscretizeError::Lti(_)))
+    ));
+}
+
+#[test]
+fn a_stiff_vertex_pole_is_discretised_to_a_decaying_mode() {
+    // u_K = 2e7 / (s + 2e7) e₁: ZOH at 1 ms gives the pole e^{−2e4} = 0, so for constant e
+    // the output is exactly e₁ from the second sample on (Tustin would give z ≈ −1).
+    let stiff = StateSpace::from_rows(
+        &[vec![-2e7]],
+        &[vec![1.0, 0.0, 0.0, 0.0]],
+        &[vec![2e7], vec![0.0]],
+        &[vec![0.0; 4], vec![0.0; 4]],
+    )
+    .unwrap();
+    let zero = StateSpace::from_rows(
+        &[vec![-2e7]],
+        &[vec![0.0; 4]],
+        &[vec![0.0], vec![0.0]],
+        &[vec![0.0; 4], vec![0.0; 4]],
+    )
+    .unwrap();
+    let m = measurement(-0.26);
+    let map = || map_around(&rho(&m), 1);
+    let mut law = LpvHinfLaw::new(model(), H_CM, map(), &[stiff.clone(), stiff], DT).unwrap();
+    let mut feedforward = LpvHinfLaw::new(model(), H_CM, map(), &[zero.clone(), zero], DT).unwrap();
+    let r = JointReference {
+        q: m.q + Vector2::new(0.01, 0.0),
+        qd: m.qd,
+        qdd: Vector2::zeros(),
+    };
+    let h_inv = model().reduced_inertia(&m.q).try_inverse().unwrap();
+    let u_k: Vec<Vector2<f64>> = (0..5)
+        .map(|_| h_inv * (law.step(&m, &r) - feedforward.step(&m, &r)))
+        .collect();
+    assert!(u_k[0].norm() < 1e-15, "{}", u_k[0]);
+    for u in &u_k[1..] {
+        assert!((u - Vector2::new(0.01, 0.0)).norm() < 1e-12, "{u}");
+    }
+}

@@ -1,0 +1,873 @@
+//! Polytopic (gain-scheduled) H∞ synthesis as MATLAB's `hinfgs` does it, with certificates.
+//!
+//! The plant is given by its 2^l vertex plants Π_k (31)–(33); A, B1, C1, D11 may differ
+//! between vertices, B2, C2, D12, D21 must not and D22 must be zero (as `hinfgs` requires:
+//! filter the control input or the measurement otherwise).
+//!
+//! Steps:
+//! 1. **Scaling** (what makes the paper's badly scaled plants solvable): D12 and D21 are
+//!    normalised by SVD to `[0; I]` and `[0 I]` (the maps are common to all vertices since
+//!    D12, D21 are); each vertex's Riccati γ_opt is computed ([`crate::hinf`]), and their
+//!    maximum γ₀ — a lower bound of the polytopic γ — scales the performance channels,
+//!    `B1/√γ₀`, `C1/√γ₀`, `D11/γ₀`, so that the LMIs are solved for γ near 1.
+//! 2. **γ LMI problem**: minimise γ + ε (tr R + tr S) subject to the 2^(l+1) vertex LMIs
+//!    and `[R I; I S] ⪰ 0` ([`lmi`]), with R, S ⪯ β I (the bound `hinfgs` uses too).
+//! 3. **Centring**: at γ = γ_lmi (1 + backoff), maximise the margin t with which every LMI
+//!    holds strictly, so that the controllers are built from an interior point.
+//! 4. **Vertex controllers** from R, S through the common closed-loop Lyapunov matrix X_cl
+//!    ([`reconstruct`]).
+//! 5. **Certificate**, on the user's vertex plants: each closed loop stable, its H∞ norm by
+//!    the level-set method at most γ (1 + 1e-6), the bounded-real Riccati equation solvable
+//!    at γ (1 + 1e-6), the bounded-real LMI with the common X_cl negative definite (the
+//!    quadratic-performance guarantee for the whole polytope), and closed loops of blended
+//!    plants with blended controllers at random interior points stable. If any of this
+//!    fails, the back-off is doubled (up to `max_raises` times); nothing uncertified is
+//!    returned.
+
+mod balance;
+pub mod lmi;
+pub mod reconstruct;
+
+use faer::Mat;
+use lti::interconnect::{Partition, lft_lower};
+use lti::{HinfNormOptions, StateSpace, hinf_norm};
+use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use crate::hinf::normalize::{Normalized, normalize};
+use crate::hinf::{CERTIFICATE_SLACK, HinfError, HinfOptions};
+use crate::sdp::{LmiMargin, Problem, SdpReport, SdpSettings, SdpStatus};
+use lmi::{Gamma, Variables};
+
+/// Errors of polytopic synthesis.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum LpvError {
+    /// Fewer than one vertex, or vertices of different sizes.
+    #[error("polytope: {detail}")]
+    Polytope {
+        /// What is wrong.
+        detail: String,
+    },
+    /// A matrix that must be the same at every vertex differs.
+    #[error(
+        "{matrix} differs between vertex 0 and vertex {vertex} (largest difference {difference:.3e}): B2, C2, D12, D21 must not depend on the scheduling parameters, as hinfgs requires; filter the control input or the measurement so that the dependence moves into A, B1, C1, D11"
+    )]
+    VertexDependent {
+        /// `"B2"`, `"C2"`, `"D12"`, `"D21"`.
+        matrix: &'static str,
+        /// The first vertex where it differs.
+        vertex: usize,
+        /// max |M_vertex − M_0|.
+        difference: f64,
+    },
+    /// D22 ≠ 0.
+    #[error(
+        "D22 is not zero at vertex {vertex} (largest entry {largest:.3e}): polytopic synthesis needs D22 = 0, as hinfgs; move the feedthrough into the plant's states"
+    )]
+    D22 {
+        /// The vertex.
+        vertex: usize,
+        /// max |D22|.
+        largest: f64,
+    },
+    /// An option is out of range.
+    #[error("option {name} = {value} is invalid: {why}")]
+    BadOption {
+        /// Option name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why.
+        why: &'static str,
+    },
+    /// The H∞ core failed on a vertex (assumptions, normalisation).
+    #[error("vertex {vertex}: {source}")]
+    Vertex {
+        /// The vertex.
+        vertex: usize,
+        /// What failed.
+        source: HinfError,
+    },
+    /// The γ LMI problem has no solution.
+    #[error(
+        "the vertex LMIs have no common solution R, S (solver status {status:?} after {iterations} iterations): no single quadratic Lyapunov function covers the polytope; shrink the box (fewer parameters or a smaller margin) or relax the weights"
+    )]
+    Infeasible {
+        /// Solver status.
+        status: SdpStatus,
+        /// Iterations.
+        iterations: u32,
+    },
+    /// The SDP layer failed.
+    #[error("SDP: {0}")]
+    Sdp(String),
+    /// A vertex controller could not be built.
+    #[error("vertex controller: {detail}")]
+    Reconstruction {
+        /// Why.
+        detail: String,
+    },
+    /// No set of controllers passed its certificate.
+    #[error(
+        "no set of vertex controllers passed its certificate (γ_lmi = {gamma_lmi:.6e}; last try at γ = {gamma:.6e}: {reason}); a larger gamma_backoff may help"
+    )]
+    Certificate {
+        /// The LMI optimum.
+        gamma_lmi: f64,
+        /// Last γ tried.
+        gamma: f64,
+        /// Why.
+        reason: String,
+    },
+    /// A numerical routine failed.
+    #[error("numerical failure: {what}")]
+    Numerical {
+        /// What failed.
+        what: String,
+    },
+}
+
+/// Settings of polytopic synthesis (the `lpv:` section of a design file).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LpvOptions {
+    /// Relative tolerance of γ_lmi (default 1e-6): after the γ minimisation, bisection on
+    /// the centring test between the vertex bound and the minimised γ.
+    pub gamma_rel_tol: f64,
+    /// Relative back-off of the delivered γ above the LMI optimum (default 0.02).
+    pub gamma_backoff: f64,
+    /// How many times the back-off may be doubled when a certificate fails (default 6).
+    pub max_raises: u32,
+    /// ε of the objective γ + ε (tr R + tr S), in the scaled problem (default 1e-8).
+    pub trace_weight: f64,
+    /// β of the bounds R ⪯ β I, S ⪯ β I, in the scaled problem (default 1e8).
+    pub variable_bound: f64,
+    /// Bound on the spectral norm of the vertex controllers' changed variables
+    /// `[Â B̂; Ĉ D̂]` in the scaled problem, per unit of (1 + ‖R‖_F)(1 + ‖S‖_F) (default 1e4).
+    pub controller_bound: f64,
+    /// Random interior points of the polytope at which blended closed loops are checked
+    /// (default 64).
+    pub interior_points: usize,
+    /// Balance the states before the LMI solve (see `balance`; default true).
+    pub balance_states: bool,
+    /// The SDP solver's settings.
+    pub sdp: SdpSettings,
+}
+
+impl Default for LpvOptions {
+    fn default() -> Self {
+        Self {
+            gamma_rel_tol: 1e-6,
+            gamma_backoff: 0.02,
+            max_raises: 6,
+            trace_weight: 0.0,
+            variable_bound: 1e8,
+            controller_bound: 1e4,
+            interior_points: 64,
+            balance_states: true,
+            sdp: SdpSettings::default(),
+        }
+    }
+}
+
+/// A polytopic generalized plant: vertex plants with one partition.
+#[derive(Debug, Clone)]
+pub struct PolytopicPlant {
+    /// The vertex plants Π_k, each `[A B1 B2; C1 D11 D12; C2 D21 D22]`.
+    pub vertices: Vec<StateSpace>,
+    /// Number of measurements (the last outputs).
+    pub nmeas: usize,
+    /// Number of controls (the last inputs).
+    pub ncon: usize,
+}
+
+/// What was verified at one vertex.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VertexCertificate {
+    /// `max Re λ` of the vertex closed loop (negative).
+    pub closed_loop_abscissa: f64,
+    /// Its H∞ norm by the level-set method.
+    pub closed_loop_hinf_norm: f64,
+    /// Frequency of the peak (rad/s).
+    pub peak_frequency: f64,
+    /// norm / γ (at most 1 + 1e-6).
+    pub norm_over_gamma: f64,
+    /// Relative residual of the bounded-real Riccati equation at γ (1 + 1e-6).
+    pub bounded_real_residual: f64,
+    /// The bounded-real LMI with the common X_cl at this vertex (min eigenvalue of its
+    /// negative, > 0 when it holds), computed from the realizations.
+    pub common_lyapunov: LmiMargin,
+    /// Riccati γ_opt of this vertex alone (a lower bound of γ).
+    pub vertex_gamma_opt: f64,
+}
+
+/// What was verified about a set of vertex controllers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PolytopicCertificate {
+    /// The delivered γ.
+    pub gamma: f64,
+    /// The LMI optimum γ_lmi (unscaled).
+    pub gamma_lmi: f64,
+    /// max over vertices of the Riccati γ_opt: γ_lmi ≥ this.
+    pub gamma_vertex_max: f64,
+    /// The performance scale γ₀ of step 1.
+    pub gamma_scale: f64,
+    /// Number of LMIs in the γ problem, 2^(l+1) + 1 (plus the two bounds on R and S).
+    pub lmi_count: usize,
+    /// The γ LMI problem as solved.
+    pub gamma_problem: SdpReport,
+    /// The centring problem at the delivered γ.
+    pub centring_problem: SdpReport,
+    /// Condition number of the common X_cl.
+    pub lyapunov_condition: f64,
+    /// Per vertex.
+    pub vertices: Vec<VertexCertificate>,
+    /// Random interior points checked.
+    pub interior_points: usize,
+    /// Largest closed-loop spectral abscissa over them (negative).
+    pub interior_max_abscissa: f64,
+    /// Largest bounded-real LMI eigenvalue with X_cl over them (negative).
+    pub interior_max_lyapunov_eigenvalue: f64,
+}
+
+/// A certified set of vertex controllers.
+#[derive(Debug, Clone)]
+pub struct PolytopicDesign {
+    /// K_k for each vertex Π_k, in the user's signals, one state basis for all.
+    pub controllers: Vec<StateSpace>,
+    /// The delivered γ.
+    pub gamma: f64,
+    /// The certificate.
+    pub certificate: PolytopicCertificate,
+}
+
+/// The plant's vertices partitioned and checked (dimensions, vertex-independence, D22 = 0).
+fn partitions(plant: &PolytopicPlant) -> Result<Vec<Partition>, LpvError> {
+    let first = plant.vertices.first().ok_or_else(|| LpvError::Polytope {
+        detail: "no vertices given".into(),
+    })?;
+    let shape = |p: &StateSpace| (p.nstates(), p.ninputs(), p.noutputs());
+    if let Some((k, p)) = plant
+        .vertices
+        .iter()
+        .enumerate()
+        .find(|(_, p)| shape(p) != shape(first))
+    {
+        return Err(LpvError::Polytope {
+            detail: format!(
+                "vertex {k} has (states, inputs, outputs) = {:?}, vertex 0 has {:?}",
+                shape(p),
+                shape(first)
+            ),
+        });
+    }
+    let parts = plant
+        .vertices
+        .iter()
+        .map(|p| {
+            Partition::of(p, plant.nmeas, plant.ncon).map_err(|e| LpvError::Polytope {
+                detail: e.to_string(),
+            })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let diff = |a: &Mat<f64>, b: &Mat<f64>| {
+        let mut d = 0.0_f64;
+        for j in 0..a.ncols() {
+            for i in 0..a.nrows() {
+                d = d.max((a[(i, j)] - b[(i, j)]).abs());
+            }
+        }
+        d
+    };
+    let size = |a: &Mat<f64>| diff(a, &Mat::zeros(a.nrows(), a.ncols()));
+    for (k, p) in parts.iter().enumerate() {
+        let d22 = size(&p.d22);
+        if d22 > 0.0 {
+            return Err(LpvError::D22 {
+                vertex: k,
+                largest: d22,
+            });
+        }
+        let pairs: [(&'static str, &Mat<f64>, &Mat<f64>); 4] = [
+            ("B2", &p.b2, &parts[0].b2),
+            ("C2", &p.c2, &parts[0].c2),
+            ("D12", &p.d12, &parts[0].d12),
+            ("D21", &p.d21, &parts[0].d21),
+        ];
+        for (name, m, m0) in pairs {
+            let d = diff(m, m0);
+            if d > 1e-12 * size(m0).max(f64::MIN_POSITIVE) {
+                return Err(LpvError::VertexDependent {
+                    matrix: name,
+                    vertex: k,
+                    difference: d,
+                });
+            }
+        }
+    }
+    Ok(parts)
+}
+
+fn validate(o: &LpvOptions) -> Result<(), LpvError> {
+    let check = |name: &'static str, value: f64, ok: bool, why: &'static str| {
+        if ok && value.is_finite() {
+            Ok(())
+        } else {
+            Err(LpvError::BadOption { name, value, why })
+        }
+    };
+    check(
+        "gamma_backoff",
+        o.gamma_backoff,
+        o.gamma_backoff > 0.0 && o.gamma_backoff < 10.0,
+        "must be in (0, 10)",
+    )?;
+    check(
+        "gamma_rel_tol",
+        o.gamma_rel_tol,
+        o.gamma_rel_tol >= 1e-12 && o.gamma_rel_tol < 0.1,
+        "must be in [1e-12, 0.1)",
+    )?;
+    check(
+        "trace_weight",
+        o.trace_weight,
+        o.trace_weight >= 0.0,
+        "must be ≥ 0",
+    )?;
+    check(
+        "variable_bound",
+        o.variable_bound,
+        o.variable_bound > 1.0,
+        "must be > 1",
+    )?;
+    check(
+        "controller_bound",
+        o.controller_bound,
+        o.controller_bound > 0.0,
+        "must be > 0",
+    )?;
+    check(
+        "max_raises",
+        f64::from(o.max_raises),
+        o.max_raises <= 20,
+        "must be at most 20",
+    )?;
+    check(
+        "sdp.tolerance",
+        o.sdp.tolerance,
+        o.sdp.tolerance > 0.0 && o.sdp.tolerance < 1e-3,
+        "must be in (0, 1e-3)",
+    )
+}
+
+/// The normalised plant with the performance channels scaled by γ₀ (step 1): w and z are
+/// divided by √γ₀, then u and y rescaled by √γ₀ so that D12 = [0; I] and D21 = [0 I] again.
+/// The closed loop of the scaled plant with K′ is that of the normalised plant with
+/// K = γ₀ K′, divided by γ₀.
+fn scaled(n: &Normalized, gamma_scale: f64) -> Partition {
+    let mut p = n.plant.clone();
+    let root = gamma_scale.sqrt();
+    p.b1 = &p.b1 * faer::Scale(1.0 / root);
+    p.c1 = &p.c1 * faer::Scale(1.0 / root);
+    p.b2 = &p.b2 * faer::Scale(root);
+    p.c2 = &p.c2 * faer::Scale(root);
+    p.d11 = &p.d11 * faer::Scale(1.0 / gamma_scale);
+    p
+}
+
+/// K = γ₀ K′ (see [`scaled`]) in the user's signals.
+fn unscaled_controller(k: &StateSpace, n: &Normalized, gamma_scale: f64) -> Result<StateSpace, String> {
+    let root = gamma_scale.sqrt();
+    let k = StateSpace::new(
+        k.a().clone(),
+        k.b() * faer::Scale(root),
+        k.c() * faer::Scale(root),
+        k.d() * faer::Scale(gamma_scale),
+    )
+    .map_err(|e| e.to_string())?;
+    crate::hinf::central::to_user_coordinates(&k, n).map_err(|e| e.to_string())
+}
+
+/// Synthesises certified vertex controllers for a polytopic plant (like `hinfgs(pdP, r)`).
+/// With `balance_states`, the balanced coordinates are tried first and, if they fail, the
+/// plant's own (balancing helps on unequal X∞, Y∞ and can hurt when one is singular).
+pub fn synthesize_polytopic(
+    plant: &PolytopicPlant,
+    options: &LpvOptions,
+) -> Result<PolytopicDesign, LpvError> {
+    lti::linalg::use_sequential_linear_algebra();
+    validate(options)?;
+    match synthesize_in_coordinates(plant, options, options.balance_states) {
+        Err(first) if options.balance_states => {
+            synthesize_in_coordinates(plant, options, false).map_err(|_| first)
+        }
+        result => result,
+    }
+}
+
+fn synthesize_in_coordinates(
+    plant: &PolytopicPlant,
+    options: &LpvOptions,
+    balance_states: bool,
+) -> Result<PolytopicDesign, LpvError> {
+    let parts = partitions(plant)?;
+    let normalized = parts
+        .iter()
+        .enumerate()
+        .map(|(k, p)| normalize(p).map_err(|source| LpvError::Vertex { vertex: k, source }))
+        .collect::<Result<Vec<_>, _>>()?;
+    let vertex_gamma_opt = plant
+        .vertices
+        .par_iter()
+        .enumerate()
+        .map(|(k, p)| {
+            crate::hinf::synthesize(p, plant.nmeas, plant.ncon, &HinfOptions::default())
+                .map(|d| d.gamma_opt)
+                .map_err(|source| LpvError::Vertex { vertex: k, source })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let gamma_vertex_max = vertex_gamma_opt.iter().copied().fold(0.0_f64, f64::max);
+    let gamma_scale = if gamma_vertex_max > 0.0 {
+        gamma_vertex_max
+    } else {
+        1.0
+    };
+    let mut scaled_parts: Vec<Partition> = normalized.iter().map(|n| scaled(n, gamma_scale)).collect();
+    if balance_states {
+        scaled_parts = balanced(&scaled_parts, &vertex_gamma_opt, gamma_scale);
+    }
+    let n = parts[0].a.nrows();
+
+    // Step 2: the γ problem.
+    let mut problem = Problem::new();
+    let vars = Variables {
+        r: problem.sym(n),
+        s: problem.sym(n),
+        gamma: Gamma::Variable(problem.scalar()),
+        margin: None,
+    };
+    let Gamma::Variable(g) = vars.gamma else {
+        unreachable!("γ was just made a variable")
+    };
+    for (k, p) in scaled_parts.iter().enumerate() {
+        lmi::add_vertex_lmis(&mut problem, k, p, &vars)?;
+    }
+    lmi::add_coupling_lmi(&mut problem, n, &vars)?;
+    let lmi_count = problem.lmi_count();
+    lmi::add_bound(&mut problem, "R", vars.r, options.variable_bound)?;
+    lmi::add_bound(&mut problem, "S", vars.s, options.variable_bound)?;
+    problem.minimize_scalar(g, 1.0);
+    problem.minimize_trace(vars.r, options.trace_weight);
+    problem.minimize_trace(vars.s, options.trace_weight);
+    let solved = problem
+        .solve(&options.sdp)
+        .map_err(|e| LpvError::Sdp(e.to_string()))?;
+    if !solved.report.status.is_solved() {
+        return Err(LpvError::Infeasible {
+            status: solved.report.status,
+            iterations: solved.report.iterations,
+        });
+    }
+    // The minimised γ is feasible only to the solver's accuracy: confirm it (or the smallest
+    // feasible level above it) by the centring test, then narrow down towards the vertex bound.
+    let mut gamma_lmi_scaled = solved.scalar(g);
+    let mut confirm = 0;
+    while !(centre(&scaled_parts, gamma_lmi_scaled, options)?.margin > MARGIN_FLOOR) {
+        confirm += 1;
+        if confirm > 20 {
+            return Err(LpvError::Infeasible {
+                status: solved.report.status,
+                iterations: solved.report.iterations,
+            });
+        }
+        gamma_lmi_scaled *= 1.0 + options.gamma_rel_tol * f64::from(1u32 << confirm.min(20));
+    }
+    let lower_scaled = if gamma_vertex_max > 0.0 { 1.0 } else { 0.0 };
+    if lower_scaled > 0.0 && gamma_lmi_scaled > lower_scaled {
+        gamma_lmi_scaled = refine_gamma(&scaled_parts, lower_scaled, gamma_lmi_scaled, options)?;
+    }
+    let gamma_lmi = gamma_lmi_scaled * gamma_scale;
+
+    let mut last = String::new();
+    let mut gamma = gamma_lmi;
+    for raise in 0..=options.max_raises {
+        let factor = 1.0 + options.gamma_backoff * f64::from(1u32 << raise);
+        gamma = gamma_lmi * factor;
+        match deliver(
+            plant,
+            &parts,
+            &normalized,
+            &scaled_parts,
+            gamma_lmi_scaled * factor,
+            gamma_scale,
+            options,
+        ) {
+            Ok((controllers, centring_problem, lyapunov_condition, vertices, interior)) => {
+                let vertices = vertices
+                    .into_iter()
+                    .zip(&vertex_gamma_opt)
+                    .map(|(mut v, &g)| {
+                        v.vertex_gamma_opt = g;
+                        v
+                    })
+                    .collect();
+                return Ok(PolytopicDesign {
+                    controllers,
+                    gamma,
+                    certificate: PolytopicCertificate {
+                        gamma,
+                        gamma_lmi,
+                        gamma_vertex_max,
+                        gamma_scale,
+                        lmi_count,
+                        gamma_problem: solved.report,
+                        centring_problem,
+                        lyapunov_condition,
+                        vertices,
+                        interior_points: options.interior_points,
+                        interior_max_abscissa: interior.0,
+                        interior_max_lyapunov_eigenvalue: interior.1,
+                    },
+                });
+            }
+            Err(reason) => last = reason,
+        }
+    }
+    Err(LpvError::Certificate {
+        gamma_lmi,
+        gamma,
+        reason: last,
+    })
+}
+
+/// Smallest centring margin (scaled problem) that counts as strict feasibility.
+const MARGIN_FLOOR: f64 = 1e-12;
+
+/// R, S at the centre of the feasible set at one level, and the margin t.
+struct Centred {
+    r: Mat<f64>,
+    s: Mat<f64>,
+    margin: f64,
+    report: SdpReport,
+}
+
+/// Maximises the margin t with which every LMI holds at a fixed scaled γ (t ≤ 1; R, S
+/// bounded): the point furthest inside the feasible set, and a feasibility test (t > 0).
+fn centre(scaled_parts: &[Partition], gamma_scaled: f64, options: &LpvOptions) -> Result<Centred, LpvError> {
+    let n = scaled_parts[0].a.nrows();
+    let mut problem = Problem::new();
+    let t = problem.scalar();
+    let vars = Variables {
+        r: problem.sym(n),
+        s: problem.sym(n),
+        gamma: Gamma::Fixed(gamma_scaled),
+        margin: Some(t),
+    };
+    for (k, p) in scaled_parts.iter().enumerate() {
+        lmi::add_vertex_lmis(&mut problem, k, p, &vars)?;
+    }
+    lmi::add_coupling_lmi(&mut problem, n, &vars)?;
+    lmi::add_bound(&mut problem, "R", vars.r, options.variable_bound)?;
+    lmi::add_bound(&mut problem, "S", vars.s, options.variable_bound)?;
+    problem.upper_bound(t, 1.0);
+    problem.minimize_scalar(t, -1.0);
+    problem.minimize_trace(vars.r, options.trace_weight);
+    problem.minimize_trace(vars.s, options.trace_weight);
+    let solved = problem
+        .solve(&options.sdp)
+        .map_err(|e| LpvError::Sdp(e.to_string()))?;
+    // The margin actually achieved: the smallest eigenvalue over the LMIs without t.
+    let stated = solved.scalar(t);
+    let actual = solved
+        .report
+        .lmis
+        .iter()
+        .take(problem.lmi_count() - 2)
+        .map(|l| l.min_eigenvalue + stated)
+        .fold(f64::INFINITY, f64::min);
+    Ok(Centred {
+        r: solved.sym(vars.r),
+        s: solved.sym(vars.s),
+        margin: if solved.report.status.is_solved() {
+            actual
+        } else {
+            f64::NAN
+        },
+        report: solved.report,
+    })
+}
+
+/// Narrows [lower, upper] (scaled γ, upper feasible) by bisection on the centring test until
+/// upper/lower − 1 ≤ rel_tol: the γ minimisation alone stops early on near-singular R, S.
+fn refine_gamma(
+    scaled_parts: &[Partition],
+    lower: f64,
+    upper: f64,
+    options: &LpvOptions,
+) -> Result<f64, LpvError> {
+    let (mut lo, mut hi) = (lower, upper);
+    while hi / lo - 1.0 > options.gamma_rel_tol {
+        let mid = 0.5 * (lo + hi);
+        if centre(scaled_parts, mid, options)?.margin > MARGIN_FLOOR {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(hi)
+}
+
+/// The scaled vertex plants in the coordinates of [`balance`], from the Riccati solutions of
+/// the vertex with the largest γ_opt at 1.05 times its γ_opt; unchanged when those fail.
+fn balanced(scaled_parts: &[Partition], vertex_gamma_opt: &[f64], gamma_scale: f64) -> Vec<Partition> {
+    let (reference, gamma) = vertex_gamma_opt
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |best, (k, &g)| if g > best.1 { (k, g) } else { best });
+    let level = 1.05 * gamma / gamma_scale;
+    let transform = crate::hinf::riccati_pair(&scaled_parts[reference], level)
+        .ok()
+        .and_then(|pair| balance::balancing_transform(&pair.x.x, &pair.y.x));
+    match transform {
+        Some((t, t_inv)) => scaled_parts
+            .iter()
+            .map(|p| balance::transform(p, &t, &t_inv))
+            .collect(),
+        None => scaled_parts.to_vec(),
+    }
+}
+
+type Delivered = (
+    Vec<StateSpace>,
+    SdpReport,
+    f64,
+    Vec<VertexCertificate>,
+    (f64, f64),
+);
+
+/// Steps 3–5 at one scaled level γ_s (the user's γ is γ_s γ₀).
+fn deliver(
+    plant: &PolytopicPlant,
+    parts: &[Partition],
+    normalized: &[Normalized],
+    scaled_parts: &[Partition],
+    gamma_scaled: f64,
+    gamma_scale: f64,
+    options: &LpvOptions,
+) -> Result<Delivered, String> {
+    let gamma = gamma_scaled * gamma_scale;
+    // Step 3: centring.
+    let text = |e: LpvError| e.to_string();
+    let centred = centre(scaled_parts, gamma_scaled, options).map_err(text)?;
+    if !(centred.margin > MARGIN_FLOOR) {
+        return Err(format!(
+            "centring at γ = {gamma:.6e} found no strictly feasible point (margin {:.3e}, solver {:?})",
+            centred.margin, centred.report.status
+        ));
+    }
+    let (r, s) = (&centred.r, &centred.s);
+    // Step 4: X_cl and the vertex controllers.
+    let lyapunov = reconstruct::closed_loop_lyapunov(r, s).map_err(text)?;
+    let x_cl = &lyapunov.x_cl;
+    let x_eig = lti::linalg::symmetric_eigenvalues(x_cl.as_ref()).map_err(|e| e.to_string())?;
+    let (x_min, x_max) = (x_eig[0], x_eig[x_eig.len() - 1]);
+    if !(x_min > 0.0) {
+        return Err(format!("X_cl is not positive definite (λ_min = {x_min:.3e})"));
+    }
+    let scaled_controllers = scaled_parts
+        .par_iter()
+        .enumerate()
+        .map(|(k, p)| {
+            {
+                // Â contains S A R: the bound on the new variables grows with R and S.
+                let bound = options.controller_bound
+                    * (1.0 + lti::linalg::norm_fro(r.as_ref()))
+                    * (1.0 + lti::linalg::norm_fro(s.as_ref()));
+                reconstruct::vertex_controller(p, r, s, &lyapunov, gamma_scaled, bound, &options.sdp)
+            }
+            .map_err(|e| format!("vertex {k}: {e}"))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let controllers = scaled_controllers
+        .iter()
+        .zip(normalized)
+        .map(|(k, nz)| unscaled_controller(&k.controller, nz, gamma_scale))
+        .collect::<Result<Vec<_>, String>>()?;
+    // Step 5: certificates.
+    let vertices = plant
+        .vertices
+        .par_iter()
+        .enumerate()
+        .map(|(k, p)| {
+            certify_vertex(
+                p,
+                plant.nmeas,
+                plant.ncon,
+                &controllers[k],
+                &scaled_parts[k],
+                &scaled_controllers[k].controller,
+                x_cl,
+                gamma,
+                gamma_scaled,
+            )
+            .map_err(|e| format!("vertex {k}: {e}"))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let interior = check_interior(
+        parts,
+        plant,
+        &controllers,
+        scaled_parts,
+        &scaled_controllers,
+        x_cl,
+        gamma_scaled,
+        options,
+    )?;
+    Ok((controllers, centred.report, x_max / x_min, vertices, interior))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn certify_vertex(
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    controller: &StateSpace,
+    scaled_part: &Partition,
+    scaled_controller: &StateSpace,
+    x_cl: &Mat<f64>,
+    gamma: f64,
+    gamma_scaled: f64,
+) -> Result<VertexCertificate, String> {
+    let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
+    let abscissa = closed.spectral_abscissa().map_err(|e| e.to_string())?;
+    if !(abscissa < 0.0) {
+        return Err(format!(
+            "closed loop is not stable (spectral abscissa {abscissa:.3e})"
+        ));
+    }
+    let level = gamma * (1.0 + CERTIFICATE_SLACK);
+    let norm = hinf_norm(&closed, HinfNormOptions::default()).map_err(|e| format!("H∞ norm: {e}"))?;
+    let ratio = norm.value / gamma;
+    if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
+        return Err(format!(
+            "closed-loop H∞ norm {:.9e} exceeds γ = {gamma:.9e} (ratio {ratio:.9})",
+            norm.value
+        ));
+    }
+    let brl = crate::riccati::bounded_real(&closed, level)
+        .map_err(|e| format!("bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:e}) does not hold: {e}"))?;
+    let common = reconstruct::bounded_real_margin(scaled_part, scaled_controller, x_cl, gamma_scaled)
+        .map_err(|e| e.to_string())?;
+    if !(common.min_eigenvalue > 0.0) {
+        return Err(format!(
+            "the bounded-real LMI with the common X_cl fails (largest eigenvalue {:.3e}): no quadratic performance guarantee",
+            -common.min_eigenvalue
+        ));
+    }
+    Ok(VertexCertificate {
+        closed_loop_abscissa: abscissa,
+        closed_loop_hinf_norm: norm.value,
+        peak_frequency: norm.peak_frequency,
+        norm_over_gamma: ratio,
+        bounded_real_residual: brl.residual,
+        common_lyapunov: common,
+        vertex_gamma_opt: f64::NAN,
+    })
+}
+
+/// Multilinear polytopic coordinates (37)–(38) of t ∈ [0, 1]^m: vertex k weighs
+/// Π_j (t_j if bit j of k is set, else 1 − t_j).
+pub fn multilinear_coordinates(t: &[f64]) -> Vec<f64> {
+    (0..1usize << t.len())
+        .map(|k| {
+            t.iter()
+                .enumerate()
+                .map(|(j, &tj)| if k >> j & 1 == 1 { tj } else { 1.0 - tj })
+                .product()
+        })
+        .collect()
+}
+
+/// Σ a_k M_k.
+fn blend(weights: &[f64], mats: &[&Mat<f64>]) -> Mat<f64> {
+    let mut out = Mat::zeros(mats[0].nrows(), mats[0].ncols());
+    for (w, m) in weights.iter().zip(mats) {
+        out += *m * faer::Scale(*w);
+    }
+    out
+}
+
+fn blend_system(weights: &[f64], systems: &[&StateSpace]) -> Result<StateSpace, String> {
+    let pick =
+        |f: fn(&StateSpace) -> &Mat<f64>| blend(weights, &systems.iter().map(|s| f(s)).collect::<Vec<_>>());
+    StateSpace::new(
+        pick(StateSpace::a),
+        pick(StateSpace::b),
+        pick(StateSpace::c),
+        pick(StateSpace::d),
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Closed loops of blended plants with blended controllers at seeded random interior points
+/// (only when the vertices form a box, 2^m of them): (max abscissa, max eigenvalue of the
+/// bounded-real LMI with X_cl).
+#[allow(clippy::too_many_arguments)]
+fn check_interior(
+    parts: &[Partition],
+    plant: &PolytopicPlant,
+    controllers: &[StateSpace],
+    scaled_parts: &[Partition],
+    scaled_controllers: &[reconstruct::VertexController],
+    x_cl: &Mat<f64>,
+    gamma_scaled: f64,
+    options: &LpvOptions,
+) -> Result<(f64, f64), String> {
+    let count = parts.len();
+    if !count.is_power_of_two() || options.interior_points == 0 {
+        return Ok((f64::NAN, f64::NAN));
+    }
+    let m = count.trailing_zeros() as usize;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0x1b5);
+    let mut worst = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let vertex_refs: Vec<&StateSpace> = plant.vertices.iter().collect();
+    let controller_refs: Vec<&StateSpace> = controllers.iter().collect();
+    let scaled_refs: Vec<&StateSpace> = scaled_controllers.iter().map(|v| &v.controller).collect();
+    for _ in 0..options.interior_points {
+        let t: Vec<f64> = (0..m).map(|_| rng.random::<f64>()).collect();
+        let a = multilinear_coordinates(&t);
+        let p = blend_system(&a, &vertex_refs)?;
+        let k = blend_system(&a, &controller_refs)?;
+        let closed = lft_lower(&p, &k, plant.nmeas, plant.ncon).map_err(|e| e.to_string())?;
+        let abscissa = closed.spectral_abscissa().map_err(|e| e.to_string())?;
+        if !(abscissa < 0.0) {
+            return Err(format!(
+                "the blended closed loop at interior point t = {t:?} is not stable (abscissa {abscissa:.3e})"
+            ));
+        }
+        let scaled_plant = {
+            let mut sp = scaled_parts[0].clone();
+            sp.a = blend(&a, &scaled_parts.iter().map(|p| &p.a).collect::<Vec<_>>());
+            sp.b1 = blend(&a, &scaled_parts.iter().map(|p| &p.b1).collect::<Vec<_>>());
+            sp.c1 = blend(&a, &scaled_parts.iter().map(|p| &p.c1).collect::<Vec<_>>());
+            sp.d11 = blend(&a, &scaled_parts.iter().map(|p| &p.d11).collect::<Vec<_>>());
+            sp
+        };
+        let sk = blend_system(&a, &scaled_refs)?;
+        let lyap = reconstruct::bounded_real_margin(&scaled_plant, &sk, x_cl, gamma_scaled)
+            .map_err(|e| e.to_string())?;
+        worst.0 = worst.0.max(abscissa);
+        worst.1 = worst.1.max(-lyap.min_eigenvalue);
+    }
+    if !(worst.1 < 0.0) {
+        return Err(format!(
+            "the bounded-real LMI with X_cl fails at an interior point (largest eigenvalue {:.3e})",
+            worst.1
+        ));
+    }
+    Ok(worst)
+}
