@@ -47,7 +47,9 @@ pub enum SimError {
     #[error(transparent)]
     Synth(#[from] Box<synth::SynthError>),
     /// A controller file holds a kind the simulator cannot run.
-    #[error("{name}: controller kind {kind:?} has no on-board law to simulate (MB-PD and MB-PD/H∞ only)")]
+    #[error(
+        "{name}: controller kind {kind:?} has no on-board law to simulate (MB-PD, MB-PD/H∞ and LPV/H∞ only)"
+    )]
     UnsupportedController {
         /// The controller's name.
         name: String,

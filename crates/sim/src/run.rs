@@ -95,14 +95,13 @@ impl Setup {
         let period = 1.0 / rate;
         let base = self.scenario.trajectory();
         let trajectory = Trajectory::new(base.start(), base.end(), duration);
-        let model_description =
-            file.controller
-                .mbpd()
-                .map(|m| &m.model)
-                .ok_or_else(|| SimError::UnsupportedController {
-                    name: file.name.clone(),
-                    kind: file.controller.kind_name(),
-                })?;
+        let model_description = file
+            .controller
+            .model()
+            .ok_or_else(|| SimError::UnsupportedController {
+                name: file.name.clone(),
+                kind: file.controller.kind_name(),
+            })?;
         let (params, h_from_plant, noise) = if options.ideal {
             (
                 plant::parameters(model_description)?.rigid(),

@@ -80,6 +80,17 @@ impl ControllerKind {
         }
     }
 
+    /// The nominal physical model the on-board law evaluates, for the kinds that have a law
+    /// (MB-PD, MB-PD/H∞, LPV/H∞).
+    pub fn model(&self) -> Option<&PlantDescription> {
+        match self {
+            Self::MbPd(m) => Some(&m.model),
+            Self::MbPdHinf(m) => Some(&m.mbpd.model),
+            Self::LpvHinf(l) => Some(&l.model),
+            Self::Hinf(_) | Self::Polytopic(_) => None,
+        }
+    }
+
     /// The vertex controllers, for the polytopic kinds.
     pub fn polytopic(&self) -> Option<&PolytopicController> {
         match self {

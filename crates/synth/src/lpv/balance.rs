@@ -12,7 +12,7 @@ use faer::{Mat, Side};
 use lti::interconnect::Partition;
 
 /// T of the module docs for X, Y ⪰ 0 (regularised by 1e-10 of their norms, the spread of
-/// Λ limited to 1e6), or `None` when a factorisation fails.
+/// Λ limited to 1e12), or `None` when a factorisation fails.
 pub fn balancing_transform(x: &Mat<f64>, y: &Mat<f64>) -> Option<(Mat<f64>, Mat<f64>)> {
     let n = x.nrows();
     let reg = |m: &Mat<f64>| {
@@ -29,13 +29,13 @@ pub fn balancing_transform(x: &Mat<f64>, y: &Mat<f64>) -> Option<(Mat<f64>, Mat<
     let evd = inner.as_ref().self_adjoint_eigen(Side::Lower).ok()?;
     let u = evd.U().to_owned();
     let s = evd.S().column_vector();
-    // Directions where X∞ or Y∞ is (nearly) singular are not stretched beyond 1e6 of the
+    // Directions where X∞ or Y∞ is (nearly) singular are not stretched beyond 1e12 of the
     // largest: the transform must stay well conditioned itself.
     let largest = (0..n).map(|i| s[i]).fold(0.0_f64, f64::max);
     if !(largest > 0.0) || !largest.is_finite() {
         return None;
     }
-    let lambda: Vec<f64> = (0..n).map(|i| s[i].max(1e-6 * largest)).collect();
+    let lambda: Vec<f64> = (0..n).map(|i| s[i].max(1e-12 * largest)).collect();
     let l_inv = lti::linalg::inverse("L", l.as_ref()).ok()?;
     let t = Mat::from_fn(n, n, |i, j| lambda[i].powf(0.25) * u[(j, i)]) * &l_inv;
     let t_inv = &l * Mat::from_fn(n, n, |i, j| u[(i, j)] / lambda[j].powf(0.25));

@@ -200,7 +200,8 @@ pub struct VertexCertificate {
     /// The bounded-real LMI with the common X_cl at this vertex (min eigenvalue of its
     /// negative, > 0 when it holds), computed from the realizations.
     pub common_lyapunov: LmiMargin,
-    /// Riccati γ_opt of this vertex alone (a lower bound of γ).
+    /// Riccati γ_opt of this vertex alone (a lower bound of γ; NaN where the Riccati route
+    /// failed).
     pub vertex_gamma_opt: f64,
 }
 
@@ -212,7 +213,8 @@ pub struct PolytopicCertificate {
     pub gamma: f64,
     /// The LMI optimum γ_lmi (unscaled).
     pub gamma_lmi: f64,
-    /// max over vertices of the Riccati γ_opt: γ_lmi ≥ this.
+    /// max over vertices of the Riccati γ_opt: γ_lmi ≥ this (0 when the Riccati route failed at
+    /// every vertex).
     pub gamma_vertex_max: f64,
     /// The performance scale γ₀ of step 1.
     pub gamma_scale: f64,
@@ -420,17 +422,21 @@ fn synthesize_in_coordinates(
         .enumerate()
         .map(|(k, p)| normalize(p).map_err(|source| LpvError::Vertex { vertex: k, source }))
         .collect::<Result<Vec<_>, _>>()?;
-    let vertex_gamma_opt = plant
+    // Each vertex's Riccati γ_opt is a lower bound of the polytopic γ and sets the scale. A
+    // vertex where the Riccati route fails (NaN) only loses its bound: the LMIs decide.
+    let vertex_gamma_opt: Vec<f64> = plant
         .vertices
         .par_iter()
-        .enumerate()
-        .map(|(k, p)| {
+        .map(|p| {
             crate::hinf::synthesize(p, plant.nmeas, plant.ncon, &HinfOptions::default())
-                .map(|d| d.gamma_opt)
-                .map_err(|source| LpvError::Vertex { vertex: k, source })
+                .map_or(f64::NAN, |d| d.gamma_opt)
         })
-        .collect::<Result<Vec<_>, _>>()?;
-    let gamma_vertex_max = vertex_gamma_opt.iter().copied().fold(0.0_f64, f64::max);
+        .collect();
+    let gamma_vertex_max = vertex_gamma_opt
+        .iter()
+        .copied()
+        .filter(|g| g.is_finite())
+        .fold(0.0_f64, f64::max);
     let gamma_scale = if gamma_vertex_max > 0.0 {
         gamma_vertex_max
     } else {
@@ -545,7 +551,7 @@ fn synthesize_in_coordinates(
 }
 
 /// Smallest centring margin (scaled problem) that counts as strict feasibility.
-const MARGIN_FLOOR: f64 = 1e-12;
+const MARGIN_FLOOR: f64 = 1e-9;
 
 /// R, S at the centre of the feasible set at one level, and the margin t.
 struct Centred {
