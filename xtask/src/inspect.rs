@@ -90,6 +90,12 @@ fn to_json(file: &ControllerFile) -> Value {
         v["gamma_opt"] = json!(p.gamma_opt);
         v["gamma_lmi"] = json!(p.gamma_opt);
         v["lmi_count"] = json!(p.certificate.lmi_count);
+        // The contract's `controller` and `plant` for LPV kinds: those of vertex 0 (θ at the
+        // lower corner of the box); every vertex is in `vertices`.
+        if let Some(first) = p.vertices.first() {
+            v["controller"] = realization_json(&first.controller);
+            v["plant"] = plant_json(&first.plant);
+        }
         v["vertices"] = Value::Array(
             p.vertices
                 .iter()
