@@ -278,9 +278,49 @@ fn scenario_text(study: &Study) -> String {
     )
 }
 
+/// The LPV/H∞ section: PSM singular values, m and reconstruction error, γ, the LMI count and
+/// the weights beside the paper's (49).
+fn lpv_text(study: &Study) -> String {
+    let mut s = String::new();
+    for o in &study.outcomes {
+        let synth::controller_file::ControllerKind::LpvHinf(l) = &o.controller.file.controller else {
+            continue;
+        };
+        let psm = &l.psm;
+        let c = &l.polytopic.certificate;
+        let sv: Vec<String> = psm.singular_values.iter().map(|v| format!("{v:.4}")).collect();
+        s.push_str(&format!(
+            "\n## LPV/H∞ ({}): PSM and LMIs\n\n- PSM on ρ(x) of (48) along the desired trajectory, {} samples, \
+             normalised by {:?}: singular values {}.\n- Kept m = {} directions; relative reconstruction error \
+             {:.3e}; θ box from the data with a {} margin: 2^{} = {} vertices.\n- {} LMIs (2^(m+1) + 1) solved \
+             ({:?}, {} iterations); γ = {:.6e} (LMI optimum {:.6e}; largest vertex Riccati γ_opt {:.6e}).\n\
+             - Weights: (49) has W_u = 1e-7 I2; this design uses the file {} (see its header: with W_u = 1e-7 \
+             the vertex problems are not solvable in double precision, and `designs/lpv_hinf.ron` reports \
+             why). W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4 as in (49).\n",
+            o.controller.name,
+            psm.samples,
+            psm.scaling,
+            sv.join(", "),
+            psm.order,
+            psm.reconstruction_error,
+            psm.margin,
+            psm.order,
+            l.polytopic.vertices.len(),
+            c.lmi_count,
+            c.gamma_problem.status,
+            c.gamma_problem.iterations,
+            l.polytopic.gamma,
+            c.gamma_lmi,
+            c.gamma_vertex_max,
+            o.controller.design_path.display(),
+        ));
+    }
+    s
+}
+
 /// The text of `report.md`.
 pub fn markdown(study: &Study) -> String {
-    let mut s = String::from("# Trade-off study: MB-PD and MB-PD/H∞ (Section IV)\n\n");
+    let mut s = String::from("# Trade-off study: MB-PD, MB-PD/H∞ and LPV/H∞ (Section IV)\n\n");
     s.push_str(&scenario_text(study));
     s.push_str("\n## Table III: computational effort\n\n");
     s.push_str(&table_iii(study));
@@ -296,6 +336,7 @@ pub fn markdown(study: &Study) -> String {
          better; design complexity compares number of controllers, LMIs, controller order, then tuning \
          parameters). The paper's marks are on a different scale and include LPV/H∞.\n",
     );
+    s.push_str(&lpv_text(study));
     s.push_str("\n## Metrics per joint\n\n");
     s.push_str(&metrics_table(study));
     if let Some(mc) = monte_carlo_table(study) {
