@@ -19,7 +19,7 @@ fn repo_designs() -> PathBuf {
 
 /// The repository's scenario and designs in `dir`, the scenario shortened to 10 s.
 fn workspace(dir: &Path) -> PathBuf {
-    for f in ["mbpd.ron", "mbpd_hinf.ron", "plant.ron"] {
+    for f in ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf_scaled.ron", "plant.ron"] {
         std::fs::copy(repo_designs().join(f), dir.join(f)).unwrap();
     }
     let text = std::fs::read_to_string(repo_designs().join("scenario.ron")).unwrap();
@@ -111,7 +111,7 @@ fn designs_to_controllers_to_report() {
             .all(|c| c.synthesised && c.controller_path.exists())
     );
     let names: Vec<&str> = controllers.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names, ["mbpd", "mbpd_hinf"]);
+    assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf_scaled"]);
     // Up to date now: a second look synthesises nothing.
     assert!(
         sim::study::controllers(&setup, &controllers_dir)
@@ -152,6 +152,7 @@ fn designs_to_controllers_to_report() {
         "report.md",
         "mbpd.csv",
         "mbpd_hinf.csv",
+        "lpv_hinf_scaled.csv",
         "fig3a_joint_angles.svg",
         "fig3b_torques.svg",
         "fig4_errors.svg",
@@ -162,6 +163,10 @@ fn designs_to_controllers_to_report() {
     }
     let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(report.contains("Table III") && report.contains("7.25") && report.contains("Table IV"));
+    assert!(
+        report.contains("PSM") && report.contains("33 LMIs"),
+        "the LPV section is missing"
+    );
 
     for o in &study.outcomes {
         let m = &o.metrics;
@@ -175,6 +180,13 @@ fn designs_to_controllers_to_report() {
             m.rms_error_rad
         );
         assert!(max <= m.max_error_rad * (1.0 + 1e-12) && max > 0.9 * m.max_error_rad);
+        if o.controller.file.controller.kind_name() == "lpv_hinf" {
+            // Certified for the nominal quasi-LPV model inside its θ box (designed along the
+            // 60 s motion); on this 6× faster motion ρ leaves the box, and with ±20 % parameters,
+            // panel and slosh the loop is not robust: only finite metrics are asserted.
+            assert!(m.rms_torque_nm.is_finite() && m.rms_error_rad.is_finite());
+            continue;
+        }
         // Under ±20 % parameters, the unknown panel and fuel, the torque stays near what the
         // nominal motion needs, and a real arm is never tracked exactly.
         assert!(

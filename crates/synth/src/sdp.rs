@@ -356,7 +356,7 @@ impl Default for SdpSettings {
     fn default() -> Self {
         Self {
             max_iter: 200,
-            tolerance: 1e-9,
+            tolerance: 1e-11,
             verbose: false,
         }
     }

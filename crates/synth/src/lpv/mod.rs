@@ -92,13 +92,19 @@ pub enum LpvError {
     },
     /// The γ LMI problem has no solution.
     #[error(
-        "the vertex LMIs have no common solution R, S (solver status {status:?} after {iterations} iterations): no single quadratic Lyapunov function covers the polytope; shrink the box (fewer parameters or a smaller margin) or relax the weights"
+        "the vertex LMIs have no common solution R, S (solver status {status:?} after {iterations} iterations, performance scale γ₀ = {gamma_scale:.3e}{bound_note}): {hint}"
     )]
     Infeasible {
         /// Solver status.
         status: SdpStatus,
         /// Iterations.
         iterations: u32,
+        /// The scale γ₀ the LMIs were solved with.
+        gamma_scale: f64,
+        /// Whether any vertex gave a Riccati γ_opt.
+        bound_note: &'static str,
+        /// What to try.
+        hint: &'static str,
     },
     /// The SDP layer failed.
     #[error("SDP: {0}")]
@@ -150,6 +156,9 @@ pub struct LpvOptions {
     /// Random interior points of the polytope at which blended closed loops are checked
     /// (default 64).
     pub interior_points: usize,
+    /// The performance scale γ₀ of step 1, when given; default: the largest vertex Riccati
+    /// γ_opt (1 when the Riccati route fails at every vertex).
+    pub gamma_scale: Option<f64>,
     /// Balance the states before the LMI solve (see `balance`; default true).
     pub balance_states: bool,
     /// The SDP solver's settings.
@@ -166,6 +175,7 @@ impl Default for LpvOptions {
             variable_bound: 1e8,
             controller_bound: 1e4,
             interior_points: 64,
+            gamma_scale: None,
             balance_states: true,
             sdp: SdpSettings::default(),
         }
@@ -472,11 +482,23 @@ fn synthesize_in_coordinates(
     let solved = problem
         .solve(&options.sdp)
         .map_err(|e| LpvError::Sdp(e.to_string()))?;
+    let infeasible = |status: SdpStatus, iterations: u32| LpvError::Infeasible {
+        status,
+        iterations,
+        gamma_scale,
+        bound_note: if gamma_vertex_max > 0.0 {
+            ""
+        } else {
+            "; no vertex gave a Riccati γ_opt, so γ₀ is not a bound"
+        },
+        hint: if status == SdpStatus::Infeasible {
+            "no single quadratic Lyapunov function covers the polytope; shrink the box (fewer parameters or a smaller margin) or relax the weights"
+        } else {
+            "the solver failed numerically; the weights are likely too far apart for double precision (see `inspect DESIGN.ron`), or set lpv.gamma_scale near the expected γ"
+        },
+    };
     if !solved.report.status.is_solved() {
-        return Err(LpvError::Infeasible {
-            status: solved.report.status,
-            iterations: solved.report.iterations,
-        });
+        return Err(infeasible(solved.report.status, solved.report.iterations));
     }
     // The minimised γ is feasible only to the solver's accuracy: confirm it (or the smallest
     // feasible level above it) by the centring test, then narrow down towards the vertex bound.
@@ -485,10 +507,7 @@ fn synthesize_in_coordinates(
     while !(centre(&scaled_parts, gamma_lmi_scaled, options)?.margin > MARGIN_FLOOR) {
         confirm += 1;
         if confirm > 20 {
-            return Err(LpvError::Infeasible {
-                status: solved.report.status,
-                iterations: solved.report.iterations,
-            });
+            return Err(infeasible(solved.report.status, solved.report.iterations));
         }
         gamma_lmi_scaled *= 1.0 + options.gamma_rel_tol * f64::from(1u32 << confirm.min(20));
     }
