@@ -560,3 +560,82 @@ fn inspect_errors_are_clean() {
     );
     assert!(s.contains("other.ron"), "{s}");
 }
+
+/// The issue's polytopic example, verbatim.
+const POLYTOPE: &str = r#"(
+    name: "poly_example",
+    plant: Polytope(
+        vertices: [
+            (a: [[-1.0]], b: [[1.0, 1.0]], c: [[1.0], [0.0], [1.0]],
+             d: [[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]]),
+            (a: [[-2.0]], b: [[1.0, 1.0]], c: [[1.0], [0.0], [1.0]],
+             d: [[0.0, 0.0], [0.0, 1.0], [1.0, 0.0]]),
+        ],
+        nmeas: 1,
+        ncon: 1,
+    ),
+)
+"#;
+
+#[test]
+fn polytope_errors_name_the_vertex_and_matrix() {
+    // B2 differs at vertex 1.
+    let text = POLYTOPE
+        .replacen("b: [[1.0, 1.0]], c", "b: [[1.0, 2.0]], c", 2)
+        .replacen("b: [[1.0, 2.0]], c", "b: [[1.0, 1.0]], c", 1);
+    let f = synth_fails(&text, "poly.ron");
+    assert_contains(&f, &["B2", "vertex 1", "hinfgs"], "vertex-dependent B2");
+    // D22 ≠ 0 at vertex 0.
+    let text = POLYTOPE.replacen("[1.0, 0.0]]),", "[1.0, 0.5]]),", 1);
+    let f = synth_fails(&text, "poly.ron");
+    assert_contains(&f, &["D22", "vertex 0"], "non-zero D22");
+    // A shape error in vertex 1 points at vertex 1's field.
+    let text = POLYTOPE.replacen(
+        "(a: [[-2.0]], b: [[1.0, 1.0]]",
+        "(a: [[-2.0]], b: [[1.0, 1.0, 3.0]]",
+        1,
+    );
+    let f = synth_fails(&text, "poly.ron");
+    assert_contains(&f, &["plant.vertices[1].d", "3×2"], "shape");
+    let line = 1 + text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.contains("d: [[0.0, 0.0]"))
+        .nth(1)
+        .unwrap()
+        .0;
+    assert!(
+        f.stderr.contains(&format!(":{line}:")),
+        "{} should point at line {line}",
+        f.stderr
+    );
+}
+
+#[test]
+fn polytope_example_synthesises_and_inspects_with_vertices() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("poly.ron"), POLYTOPE).unwrap();
+    let out = run(&["synth", "poly.ron", "--out", "."], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&["inspect", "poly_example.controller.ron", "--json"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["kind"], "polytopic_hinf");
+    let vertices = v["vertices"].as_array().unwrap();
+    assert_eq!(vertices.len(), 2);
+    for vertex in vertices {
+        for key in ["a", "b", "c", "d"] {
+            assert!(vertex["controller"][key].is_array(), "controller.{key}");
+            assert!(vertex["plant"][key].is_array(), "plant.{key}");
+        }
+        assert_eq!(vertex["plant"]["nmeas"], 1);
+        assert_eq!(vertex["plant"]["ncon"], 1);
+    }
+    let gamma = v["gamma"].as_f64().unwrap();
+    // γ is at least the harder vertex's own optimum 1/√2 and close to it.
+    assert!(
+        gamma >= std::f64::consts::FRAC_1_SQRT_2 && gamma < 0.75,
+        "γ = {gamma}"
+    );
+    assert_eq!(v["lmi_count"], 5);
+}

@@ -245,10 +245,17 @@ impl Design {
                     nmeas: spec.nmeas,
                     ncon: spec.ncon,
                 };
+                // The k-th `a:`, `b:`, … of the file is vertex k's (a Polytope design has no
+                // other fields of those names).
+                let at_vertex = |field: &str| {
+                    let name = field.rsplit('.').next().unwrap_or(field);
+                    locate_field_occurrence(&self.source, name, k)
+                };
                 self.generalized_plant(&g)
                     .map(|(p, _, _)| p)
                     .map_err(|e| match e {
                         SynthError::Shape(mut s) => {
+                            s.position = at_vertex(&s.field).or(s.position);
                             s.field = s.field.replace("plant.", &format!("plant.vertices[{k}]."));
                             SynthError::Shape(s)
                         }
@@ -351,6 +358,13 @@ fn hint_for(code: &ron::Error) -> &'static str {
 /// Line and column of the first `field:` in the text (outside comments), for error messages
 /// about values that parsed but do not fit together.
 pub fn locate_field(source: &str, field: &str) -> Option<Position> {
+    locate_field_occurrence(source, field, 0)
+}
+
+/// Line and column of the `occurrence`-th (from 0) `field:` in the text, outside comments:
+/// the fields of the k-th vertex of a `Polytope` design.
+pub fn locate_field_occurrence(source: &str, field: &str, occurrence: usize) -> Option<Position> {
+    let mut seen = 0;
     for (i, line) in source.lines().enumerate() {
         let code = line.split("//").next().unwrap_or("");
         let mut start = 0;
@@ -363,10 +377,13 @@ pub fn locate_field(source: &str, field: &str) -> Option<Position> {
                     .is_some_and(|c| c.is_alphanumeric() || c == '_');
             let rest = code[at + field.len()..].trim_start();
             if before_ok && rest.starts_with(':') {
-                return Some(Position {
-                    line: i + 1,
-                    col: code[..at].chars().count() + 1,
-                });
+                if seen == occurrence {
+                    return Some(Position {
+                        line: i + 1,
+                        col: code[..at].chars().count() + 1,
+                    });
+                }
+                seen += 1;
             }
             start = at + field.len();
         }
