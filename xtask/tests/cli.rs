@@ -634,7 +634,7 @@ fn polytope_example_synthesises_and_inspects_with_vertices() {
     let gamma = v["gamma"].as_f64().unwrap();
     // γ is at least the harder vertex's own optimum 1/√2 and close to it.
     assert!(
-        gamma >= std::f64::consts::FRAC_1_SQRT_2 && gamma < 0.75,
+        (std::f64::consts::FRAC_1_SQRT_2..0.75).contains(&gamma),
         "γ = {gamma}"
     );
     assert_eq!(v["lmi_count"], 5);
