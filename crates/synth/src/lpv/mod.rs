@@ -332,6 +332,9 @@ fn validate(o: &LpvOptions) -> Result<(), LpvError> {
             Err(LpvError::BadOption { name, value, why })
         }
     };
+    if let Some(g) = o.gamma_scale {
+        check("gamma_scale", g, g > 0.0, "must be positive and finite")?;
+    }
     check(
         "gamma_backoff",
         o.gamma_backoff,
@@ -447,10 +450,10 @@ fn synthesize_in_coordinates(
         .copied()
         .filter(|g| g.is_finite())
         .fold(0.0_f64, f64::max);
-    let gamma_scale = if gamma_vertex_max > 0.0 {
-        gamma_vertex_max
-    } else {
-        1.0
+    let gamma_scale = match options.gamma_scale {
+        Some(g) => g,
+        None if gamma_vertex_max > 0.0 => gamma_vertex_max,
+        None => 1.0,
     };
     let mut scaled_parts: Vec<Partition> = normalized.iter().map(|n| scaled(n, gamma_scale)).collect();
     if balance_states {
