@@ -19,7 +19,7 @@ fn repo_designs() -> PathBuf {
 
 /// The repository's scenario and designs in `dir`, the scenario shortened to 10 s.
 fn workspace(dir: &Path) -> PathBuf {
-    for f in ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf_scaled.ron", "plant.ron"] {
+    for f in ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf.ron", "plant.ron"] {
         std::fs::copy(repo_designs().join(f), dir.join(f)).unwrap();
     }
     let text = std::fs::read_to_string(repo_designs().join("scenario.ron")).unwrap();
@@ -111,7 +111,7 @@ fn designs_to_controllers_to_report() {
             .all(|c| c.synthesised && c.controller_path.exists())
     );
     let names: Vec<&str> = controllers.iter().map(|c| c.name.as_str()).collect();
-    assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf_scaled"]);
+    assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf"]);
     // Up to date now: a second look synthesises nothing.
     assert!(
         sim::study::controllers(&setup, &controllers_dir)
@@ -152,7 +152,7 @@ fn designs_to_controllers_to_report() {
         "report.md",
         "mbpd.csv",
         "mbpd_hinf.csv",
-        "lpv_hinf_scaled.csv",
+        "lpv_hinf.csv",
         "fig3a_joint_angles.svg",
         "fig3b_torques.svg",
         "fig4_errors.svg",

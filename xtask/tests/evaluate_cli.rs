@@ -12,7 +12,7 @@ fn designs() -> PathBuf {
 
 /// The repository's designs in `dir`, the scenario shortened to 5 s.
 fn workspace(dir: &Path) {
-    for f in ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf_scaled.ron", "plant.ron"] {
+    for f in ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf.ron", "plant.ron"] {
         std::fs::copy(designs().join(f), dir.join(f)).unwrap();
     }
     let text = std::fs::read_to_string(designs().join("scenario.ron")).unwrap();
@@ -58,7 +58,7 @@ fn evaluate_json_and_simulate_csv() {
         .iter()
         .map(|c| c["name"].as_str().unwrap())
         .collect();
-    assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf_scaled"]);
+    assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf"]);
     for c in v["controllers"].as_array().unwrap() {
         for key in [
             "kind",

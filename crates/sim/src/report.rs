@@ -294,9 +294,8 @@ fn lpv_text(study: &Study) -> String {
              normalised by {:?}: singular values {}.\n- Kept m = {} directions; relative reconstruction error \
              {:.3e}; θ box from the data with a {} margin: 2^{} = {} vertices.\n- {} LMIs (2^(m+1) + 1) solved \
              ({:?}, {} iterations); γ = {:.6e} (LMI optimum {:.6e}; largest vertex Riccati γ_opt {:.6e}).\n\
-             - Weights: (49) has W_u = 1e-7 I2; this design uses the file {} (see its header: with W_u = 1e-7 \
-             the vertex problems are not solvable in double precision, and `designs/lpv_hinf.ron` reports \
-             why). W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4 as in (49).\n",
+             - Weights: those of `{}` (the repository's `designs/lpv_hinf.ron` has (49): W_u = 1e-7 I2, \
+             W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4).\n",
             o.controller.name,
             psm.samples,
             psm.scaling,
