@@ -2,8 +2,11 @@
 
 use std::path::PathBuf;
 
+use std::io::IsTerminal;
+
 use anyhow::Context;
-use synth::controller_file::{HinfController, MbPdController};
+use indicatif::{ProgressBar, ProgressStyle};
+use synth::controller_file::{HinfController, MbPdController, PolytopicController};
 use synth::design::Design;
 
 /// Arguments of `synth`.
@@ -25,7 +28,22 @@ pub struct Args {
 /// Synthesises, certifies and writes the controller.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let design = Design::load(&args.design)?;
-    let file = synth::pipeline::synthesize_design(&design)?;
+    // LMI syntheses take seconds: a spinner with the current step on a terminal.
+    let spinner = if !args.quiet && std::io::stderr().is_terminal() {
+        let bar = ProgressBar::new_spinner();
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} {elapsed} {msg}")
+                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+        );
+        bar.enable_steady_tick(std::time::Duration::from_millis(120));
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let progress = |step: &str| spinner.set_message(step.to_string());
+    let file = synth::pipeline::synthesize_design_reporting(&design, &progress);
+    spinner.finish_and_clear();
+    let file = file?;
     let path = file
         .write(&args.out)
         .with_context(|| format!("writing the controller of {}", args.design.display()))?;
@@ -39,6 +57,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 print_trace(h);
             }
             print_hinf(h);
+        }
+        if let Some(p) = file.controller.polytopic() {
+            print_polytopic(p);
         }
         println!("time         {:.3} ms", file.synthesis_time_s * 1e3);
         println!("written      {}", path.display());
@@ -88,6 +109,45 @@ fn print_hinf(h: &HinfController) {
     println!(
         "riccati      X: residual {:.1e}, condition {:.1e};  Y: residual {:.1e}, condition {:.1e};  ρ(XY)/γ² = {:.4}",
         c.x_residual, c.x_condition, c.y_residual, c.y_condition, c.rho_xy_over_gamma2
+    );
+}
+
+fn print_polytopic(p: &PolytopicController) {
+    let c = &p.certificate;
+    println!(
+        "gamma_lmi    {:.9e}  (largest vertex Riccati γ_opt {:.9e})",
+        c.gamma_lmi, c.gamma_vertex_max
+    );
+    println!(
+        "gamma        {:.9e}  (delivered, {:+.2e} relative)",
+        p.gamma,
+        p.gamma / c.gamma_lmi - 1.0
+    );
+    println!(
+        "LMIs         {} (2^(l+1) + 1) over {} vertices; solver {:?} in {} iterations",
+        c.lmi_count,
+        p.vertices.len(),
+        c.gamma_problem.status,
+        c.gamma_problem.iterations
+    );
+    let worst = c
+        .vertices
+        .iter()
+        .map(|v| v.norm_over_gamma)
+        .fold(0.0_f64, f64::max);
+    let abscissa = c
+        .vertices
+        .iter()
+        .map(|v| v.closed_loop_abscissa)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let margin = c
+        .vertices
+        .iter()
+        .map(|v| v.common_lyapunov.min_eigenvalue)
+        .fold(f64::INFINITY, f64::min);
+    println!(
+        "certificate  every vertex: abscissa ≤ {abscissa:.4e}, ‖P⋆K‖∞/γ ≤ {worst:.6}, common-Lyapunov margin ≥ {margin:.3e}; {} interior points stable (max abscissa {:.4e})",
+        c.interior_points, c.interior_max_abscissa
     );
 }
 

@@ -11,12 +11,20 @@ use crate::controller_file::{
 use crate::design::{Design, PlantSpec};
 use crate::error::SynthError;
 use crate::hinf::synthesize;
-use crate::lpv::{PolytopicPlant, synthesize_polytopic};
+use crate::lpv::{PolytopicPlant, synthesize_polytopic_reporting};
 use crate::physical::PlantDescription;
 
 /// Synthesises the controller a design asks for. Nothing is written here; an H∞ part is
 /// certified (see [`crate::hinf`]).
 pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> {
+    synthesize_design_reporting(design, &|_| {})
+}
+
+/// [`synthesize_design`], telling `progress` which step a long (LMI) synthesis is in.
+pub fn synthesize_design_reporting(
+    design: &Design,
+    progress: crate::lpv::Progress<'_>,
+) -> Result<ControllerFile, SynthError> {
     let start = Instant::now();
     let controller = match &design.file.plant {
         PlantSpec::StateSpace(g) => {
@@ -49,7 +57,7 @@ pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> 
         }
         PlantSpec::Polytope(spec) => {
             let plant = design.polytopic_plant(spec)?;
-            ControllerKind::Polytopic(Box::new(polytopic_part(design, &plant)?))
+            ControllerKind::Polytopic(Box::new(polytopic_part(design, &plant, progress)?))
         }
         PlantSpec::LpvHinf(spec) => {
             let model = load_physical(design, &spec.physical)?;
@@ -66,7 +74,7 @@ pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> 
                 model,
                 psm: built.psm,
                 vertex_theta: built.vertex_theta,
-                polytopic: polytopic_part(design, &plant)?,
+                polytopic: polytopic_part(design, &plant, progress)?,
             }))
         }
     };
@@ -87,10 +95,16 @@ fn load_physical(design: &Design, reference: &std::path::Path) -> Result<PlantDe
     })
 }
 
-fn polytopic_part(design: &Design, plant: &PolytopicPlant) -> Result<PolytopicController, SynthError> {
-    let d = synthesize_polytopic(plant, &design.file.lpv).map_err(|source| SynthError::Lpv {
-        path: design.path.clone(),
-        source,
+fn polytopic_part(
+    design: &Design,
+    plant: &PolytopicPlant,
+    progress: crate::lpv::Progress<'_>,
+) -> Result<PolytopicController, SynthError> {
+    let d = synthesize_polytopic_reporting(plant, &design.file.lpv, progress).map_err(|source| {
+        SynthError::Lpv {
+            path: design.path.clone(),
+            source,
+        }
     })?;
     Ok(PolytopicController {
         gamma: d.gamma,

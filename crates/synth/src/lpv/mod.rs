@@ -414,21 +414,36 @@ pub fn synthesize_polytopic(
     plant: &PolytopicPlant,
     options: &LpvOptions,
 ) -> Result<PolytopicDesign, LpvError> {
+    synthesize_polytopic_reporting(plant, options, &|_| {})
+}
+
+/// [`synthesize_polytopic`], telling `progress` which step it is in (for a progress display).
+pub fn synthesize_polytopic_reporting(
+    plant: &PolytopicPlant,
+    options: &LpvOptions,
+    progress: Progress<'_>,
+) -> Result<PolytopicDesign, LpvError> {
     lti::linalg::use_sequential_linear_algebra();
     validate(options)?;
-    match synthesize_in_coordinates(plant, options, options.balance_states) {
+    match synthesize_in_coordinates(plant, options, options.balance_states, progress) {
         Err(first) if options.balance_states => {
-            synthesize_in_coordinates(plant, options, false).map_err(|_| first)
+            progress("balanced coordinates failed; again in the plant's own");
+            synthesize_in_coordinates(plant, options, false, progress).map_err(|_| first)
         }
         result => result,
     }
 }
 
+/// Receives a short description of each step of a long synthesis.
+pub type Progress<'a> = &'a (dyn Fn(&str) + Sync);
+
 fn synthesize_in_coordinates(
     plant: &PolytopicPlant,
     options: &LpvOptions,
     balance_states: bool,
+    progress: Progress<'_>,
 ) -> Result<PolytopicDesign, LpvError> {
+    progress(&format!("Riccati γ_opt of {} vertices", plant.vertices.len()));
     let parts = partitions(plant)?;
     let normalized = parts
         .iter()
@@ -462,6 +477,7 @@ fn synthesize_in_coordinates(
     let n = parts[0].a.nrows();
 
     // Step 2: the γ problem.
+    progress(&format!("γ LMI problem: {} LMIs", 2 * parts.len() + 1));
     let mut problem = Problem::new();
     let vars = Variables {
         r: problem.sym(n),
@@ -516,6 +532,7 @@ fn synthesize_in_coordinates(
     }
     let lower_scaled = if gamma_vertex_max > 0.0 { 1.0 } else { 0.0 };
     if lower_scaled > 0.0 && gamma_lmi_scaled > lower_scaled {
+        progress("narrowing γ by centring tests");
         gamma_lmi_scaled = refine_gamma(&scaled_parts, lower_scaled, gamma_lmi_scaled, options)?;
     }
     let gamma_lmi = gamma_lmi_scaled * gamma_scale;
@@ -525,6 +542,7 @@ fn synthesize_in_coordinates(
     for raise in 0..=options.max_raises {
         let factor = 1.0 + options.gamma_backoff * f64::from(1u32 << raise);
         gamma = gamma_lmi * factor;
+        progress(&format!("vertex controllers and certificates at γ = {gamma:.4e}"));
         match deliver(
             plant,
             &parts,
