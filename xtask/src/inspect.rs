@@ -204,6 +204,13 @@ fn print_summary(file: &ControllerFile) {
 
 fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<()> {
     let Some(h) = file.controller.hinf() else {
+        if file.controller.polytopic().is_some() {
+            anyhow::bail!(
+                "{}: a {} controller has one realization per vertex; --export writes a single one: use `inspect --json` (field `vertices`)",
+                args.file.display(),
+                file.controller.kind_name()
+            );
+        }
         anyhow::bail!(
             "{}: a {} controller has no state-space realization to export (only H∞ kinds do)",
             args.file.display(),
@@ -270,23 +277,24 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
     use synth::design::{Design, PlantSpec};
     let design = Design::load(&args.file)?;
     println!("design       {}", design.file.name);
-    let PlantSpec::MbPdHinf(spec) = &design.file.plant else {
-        println!(
-            "kind         {}",
-            match design.file.plant {
-                PlantSpec::StateSpace(_) => "generalized plant (StateSpace)",
-                PlantSpec::MbPd(_) => "MB-PD (no weights)",
-                PlantSpec::Polytope(_) => "polytopic plant (Polytope)",
-                PlantSpec::LpvHinf(_) => "LPV/H∞ (PSM and weights (49))",
-                PlantSpec::MbPdHinf(_) => "MB-PD/H∞",
-            }
-        );
-        return Ok(());
+    let (kind, physical, weights) = match &design.file.plant {
+        PlantSpec::MbPdHinf(spec) => ("MB-PD/H∞", &spec.mbpd.physical, &spec.weights),
+        PlantSpec::LpvHinf(spec) => ("LPV/H∞ (PSM vertex plants)", &spec.physical, &spec.weights),
+        other => {
+            println!(
+                "kind         {}",
+                match other {
+                    PlantSpec::StateSpace(_) => "generalized plant (StateSpace), no weights",
+                    PlantSpec::Polytope(_) => "polytopic plant (Polytope), no weights",
+                    _ => "MB-PD (no weights)",
+                }
+            );
+            return Ok(());
+        }
     };
-    println!("kind         MB-PD/H∞");
-    let model = synth::physical::PlantDescription::load_for_design(&design.path, &spec.mbpd.physical)?;
-    let weights = spec
-        .weights
+    println!("kind         {kind}");
+    let model = synth::physical::PlantDescription::load_for_design(&design.path, physical)?;
+    let weights = weights
         .check(model.joints())
         .with_context(|| format!("weights of {}", args.file.display()))?;
     for w in [&weights.w_u, &weights.w_e, &weights.w_d, &weights.w_n] {

@@ -278,8 +278,8 @@ fn scenario_text(study: &Study) -> String {
     )
 }
 
-/// The LPV/H∞ section: PSM singular values, m and reconstruction error, γ, the LMI count and
-/// the weights beside the paper's (49).
+/// The LPV/H∞ section: PSM singular values, m and reconstruction error, γ, the LMI count,
+/// and where the weights come from (with the paper's (49) for comparison).
 fn lpv_text(study: &Study) -> String {
     let mut s = String::new();
     for o in &study.outcomes {

@@ -259,17 +259,20 @@ impl Design {
                             s.field = s.field.replace("plant.", &format!("plant.vertices[{k}]."));
                             SynthError::Shape(s)
                         }
+                        // Only a, b, c, d belong to the vertex; nmeas and ncon to the polytope.
                         SynthError::Invalid {
                             path,
                             position,
                             field,
                             message,
-                        } => SynthError::Invalid {
-                            path,
-                            position,
-                            field: field.replace("plant.", &format!("plant.vertices[{k}].")),
-                            message,
-                        },
+                        } if ["plant.a", "plant.b", "plant.c", "plant.d"].contains(&field.as_str()) => {
+                            SynthError::Invalid {
+                                path,
+                                position: at_vertex(&field).or(position),
+                                field: field.replace("plant.", &format!("plant.vertices[{k}].")),
+                                message,
+                            }
+                        }
                         other => other,
                     })
             })

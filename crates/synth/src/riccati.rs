@@ -165,7 +165,9 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
     // stable/unstable split is not decidable in double precision: H ∉ dom(Ric) numerically.
     // The distance is that of the matrix whose eigenvalues these are, A + RX: the Hamiltonian's
     // norm can be far larger (R = B2B2ᵀ of a nearly free control reaches 1e14 while the
-    // closed loop's fastest mode is 2e7), and would flag well-separated slow modes.
+    // closed loop's fastest mode is 2e7), and would flag well-separated slow modes. This is
+    // a heuristic floor, not an error bound (forming RX can lose ε‖R‖‖X‖); the certificate's
+    // level-set norm and bounded-real lemma judge the controller independently.
     let floor = 10.0 * f64::EPSILON * norm_fro(a_cl.as_ref());
     if let Some(l) = cl.iter().find(|l| l.re.abs() <= AXIS_MARGIN * l.norm() + floor) {
         return Err(CareFailure::ImaginaryAxisEigenvalue {

@@ -352,7 +352,7 @@ pub struct SdpSettings {
 }
 
 impl Default for SdpSettings {
-    /// 200 iterations, tolerance 1e-9, quiet.
+    /// 200 iterations, tolerance 1e-11, quiet.
     fn default() -> Self {
         Self {
             max_iter: 200,
@@ -441,8 +441,6 @@ pub struct Problem {
     coordinates: usize,
     objective: Vec<f64>,
     lmis: Vec<(String, Affine)>,
-    /// (coordinate, lower bound): x_k ≥ bound.
-    lower_bounds: Vec<(usize, f64)>,
     /// (coordinate, upper bound): x_k ≤ bound.
     upper_bounds: Vec<(usize, f64)>,
 }
@@ -469,11 +467,6 @@ impl Solution {
     /// The value of a general matrix variable.
     pub fn mat(&self, v: MatVar) -> Mat<f64> {
         Mat::from_fn(v.rows, v.cols, |i, j| self.x[v.offset + i * v.cols + j])
-    }
-
-    /// The value of an affine expression.
-    pub fn value(&self, f: &Affine) -> Mat<f64> {
-        f.value(&self.x)
     }
 }
 
@@ -522,11 +515,6 @@ impl Problem {
         for i in 0..x.dim {
             self.objective[x.coordinate(i, i)] += w;
         }
-    }
-
-    /// t ≥ bound.
-    pub fn lower_bound(&mut self, t: ScalarVar, bound: f64) {
-        self.lower_bounds.push((t.index, bound));
     }
 
     /// t ≤ bound.
@@ -582,13 +570,8 @@ impl Problem {
         let mut columns: Vec<Vec<(usize, f64)>> = vec![Vec::new(); n];
         let mut b: Vec<f64> = Vec::new();
         let mut cones: Vec<SupportedConeT<f64>> = Vec::new();
-        let bound_rows = self.lower_bounds.len() + self.upper_bounds.len();
+        let bound_rows = self.upper_bounds.len();
         if bound_rows > 0 {
-            for &(k, bound) in &self.lower_bounds {
-                // −x_k + s = −bound, s ≥ 0  ⇔  x_k ≥ bound
-                columns[k].push((b.len(), -1.0));
-                b.push(-bound);
-            }
             for &(k, bound) in &self.upper_bounds {
                 columns[k].push((b.len(), 1.0));
                 b.push(bound);

@@ -127,6 +127,14 @@ pub enum LpvError {
         /// Why.
         reason: String,
     },
+    /// Synthesis failed in the balanced coordinates and in the plant's own.
+    #[error("in balanced state coordinates: {balanced}; in the plant's own coordinates: {unbalanced}")]
+    BothCoordinates {
+        /// The failure with balancing.
+        balanced: Box<LpvError>,
+        /// The failure without.
+        unbalanced: Box<LpvError>,
+    },
     /// A numerical routine failed.
     #[error("numerical failure: {what}")]
     Numerical {
@@ -146,7 +154,8 @@ pub struct LpvOptions {
     pub gamma_backoff: f64,
     /// How many times the back-off may be doubled when a certificate fails (default 6).
     pub max_raises: u32,
-    /// ε of the objective γ + ε (tr R + tr S), in the scaled problem (default 1e-8).
+    /// ε of the objective γ + ε (tr R + tr S) of the γ problem, in the scaled problem
+    /// (default 0: the bound on R and S keeps the problem bounded, and any ε > 0 biases γ).
     pub trace_weight: f64,
     /// β of the bounds R ⪯ β I, S ⪯ β I, in the scaled problem (default 1e8).
     pub variable_bound: f64,
@@ -428,7 +437,12 @@ pub fn synthesize_polytopic_reporting(
     match synthesize_in_coordinates(plant, options, options.balance_states, progress) {
         Err(first) if options.balance_states => {
             progress("balanced coordinates failed; again in the plant's own");
-            synthesize_in_coordinates(plant, options, false, progress).map_err(|_| first)
+            synthesize_in_coordinates(plant, options, false, progress).map_err(|second| {
+                LpvError::BothCoordinates {
+                    balanced: Box::new(first),
+                    unbalanced: Box::new(second),
+                }
+            })
         }
         result => result,
     }
@@ -510,10 +524,14 @@ fn synthesize_in_coordinates(
         } else {
             "; no vertex gave a Riccati γ_opt, so γ₀ is not a bound"
         },
-        hint: if status == SdpStatus::Infeasible {
-            "no single quadratic Lyapunov function covers the polytope; shrink the box (fewer parameters or a smaller margin) or relax the weights"
-        } else {
-            "the solver failed numerically; the weights are likely too far apart for double precision (see `inspect DESIGN.ron`), or set lpv.gamma_scale near the expected γ"
+        hint: match status {
+            SdpStatus::Infeasible => {
+                "no single quadratic Lyapunov function covers the polytope; make it smaller (fewer scheduling parameters or a smaller PSM box margin, or vertices closer together) or relax the weights"
+            }
+            SdpStatus::IterationLimit => "raise lpv.sdp.max_iter",
+            _ => {
+                "the solver failed numerically; the weights are likely too far apart for double precision (see `inspect DESIGN.ron`), or set lpv.gamma_scale near the expected γ"
+            }
         },
     };
     if !solved.report.status.is_solved() {
@@ -526,11 +544,17 @@ fn synthesize_in_coordinates(
     while !(centre(&scaled_parts, gamma_lmi_scaled, options)?.margin > MARGIN_FLOOR) {
         confirm += 1;
         if confirm > 20 {
-            return Err(infeasible(solved.report.status, solved.report.iterations));
+            return Err(LpvError::Numerical {
+                what: format!(
+                    "the γ the solver minimised ({:.6e}) could not be confirmed strictly feasible, nor 20 levels above it; tighten lpv.sdp.tolerance or raise lpv.sdp.max_iter",
+                    solved.scalar(g) * gamma_scale
+                ),
+            });
         }
         gamma_lmi_scaled *= 1.0 + options.gamma_rel_tol * f64::from(1u32 << confirm.min(20));
     }
-    let lower_scaled = if gamma_vertex_max > 0.0 { 1.0 } else { 0.0 };
+    // The vertex bound in scaled units (1 unless lpv.gamma_scale sets another γ₀).
+    let lower_scaled = gamma_vertex_max / gamma_scale;
     if lower_scaled > 0.0 && gamma_lmi_scaled > lower_scaled {
         progress("narrowing γ by centring tests");
         gamma_lmi_scaled = refine_gamma(&scaled_parts, lower_scaled, gamma_lmi_scaled, options)?;

@@ -13,7 +13,7 @@ use lti::interconnect::Partition;
 
 use super::LpvError;
 use super::lmi::identity;
-use crate::sdp::{Affine, LmiMargin, Problem, SdpError, SdpReport, SdpSettings};
+use crate::sdp::{Affine, LmiMargin, Problem, SdpError, SdpSettings};
 
 fn sdp(e: SdpError) -> LpvError {
     LpvError::Sdp(e.to_string())
@@ -132,9 +132,6 @@ fn bounded_real_matrix(
 pub struct VertexController {
     /// The controller (normalised, scaled coordinates of the plant it was built for).
     pub controller: StateSpace,
-    /// The margin SDP (maximise t) and the norm SDP (minimise the size of the new variables
-    /// at half that margin).
-    pub reports: [SdpReport; 2],
 }
 
 /// The controller of one vertex, through the linearising change of variables of Scherer,
@@ -261,10 +258,7 @@ pub fn vertex_controller(
     let ak = t_(&solve("M", &lyapunov.m, &t_(&ak_mt))?);
     let controller =
         StateSpace::new(ak, bk, ck, dk).map_err(|e| LpvError::Numerical { what: e.to_string() })?;
-    Ok(VertexController {
-        controller,
-        reports: [first.report, second.report],
-    })
+    Ok(VertexController { controller })
 }
 
 /// λ_max of the bounded-real matrix of the closed loop (plant `p`, controller `k`) with
