@@ -434,13 +434,19 @@ pub fn synthesize_polytopic_reporting(
 ) -> Result<PolytopicDesign, LpvError> {
     lti::linalg::use_sequential_linear_algebra();
     validate(options)?;
+    // Bad input is reported once, before any solve.
+    partitions(plant)?;
     match synthesize_in_coordinates(plant, options, options.balance_states, progress) {
         Err(first) if options.balance_states => {
             progress("balanced coordinates failed; again in the plant's own");
             synthesize_in_coordinates(plant, options, false, progress).map_err(|second| {
-                LpvError::BothCoordinates {
-                    balanced: Box::new(first),
-                    unbalanced: Box::new(second),
+                if second.to_string() == first.to_string() {
+                    first
+                } else {
+                    LpvError::BothCoordinates {
+                        balanced: Box::new(first),
+                        unbalanced: Box::new(second),
+                    }
                 }
             })
         }
