@@ -49,6 +49,20 @@ impl Discretisation {
     }
 }
 
+/// `[A B; C D]` of a discrete realization, the matrix one `step` multiplies by.
+pub(crate) fn stack(system: &DiscreteStateSpace) -> DMatrix<f64> {
+    let (n, m, p) = (system.nstates(), system.ninputs(), system.noutputs());
+    DMatrix::from_fn(n + p, n + m, |i, j| {
+        let (block, r, c) = match (i < n, j < n) {
+            (true, true) => (system.a(), i, j),
+            (true, false) => (system.b(), i, j - n),
+            (false, true) => (system.c(), i - n, j),
+            (false, false) => (system.d(), i - n, j - n),
+        };
+        block[(r, c)]
+    })
+}
+
 /// A discrete controller `x[k+1] = A x[k] + B y[k]`, `u∞[k] = C x[k] + D y[k]` from the
 /// measured error `y = E = [e; ė]` (2N) to `u∞` (N), the order of (15)–(18) as
 /// `synth::mbpd_hinf` builds the generalized plant.
@@ -83,15 +97,7 @@ impl DiscreteController {
         }
         let system = method.apply(controller, dt)?;
         let n = system.nstates();
-        let abcd = DMatrix::from_fn(n + p, n + m, |i, j| {
-            let (block, r, c) = match (i < n, j < n) {
-                (true, true) => (system.a(), i, j),
-                (true, false) => (system.b(), i, j - n),
-                (false, true) => (system.c(), i - n, j),
-                (false, false) => (system.d(), i - n, j - n),
-            };
-            block[(r, c)]
-        });
+        let abcd = stack(&system);
         if let Some(&value) = abcd.iter().find(|v| !v.is_finite()) {
             return Err(RuntimeError::NonFinite {
                 what: "discretised controller entry",

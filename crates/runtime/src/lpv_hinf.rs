@@ -24,9 +24,10 @@
 
 use ffsms::{QuasiLpv, ReducedModel};
 use lti::StateSpace;
-use lti::discretize::{DiscreteStateSpace, DiscretizeError, zoh};
+use lti::discretize::{DiscretizeError, zoh};
 use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
 
+use crate::controller::stack;
 use crate::nominal::JOINTS;
 use crate::{ControlLaw, JointMeasurement, JointReference, RuntimeError};
 
@@ -339,20 +340,6 @@ impl LpvHinfLaw {
         self.weights.fill(f64::NAN);
         Vector2::repeat(f64::NAN)
     }
-}
-
-/// `[A B; C D]` of a discrete realization.
-fn stack(system: &DiscreteStateSpace) -> DMatrix<f64> {
-    let (n, m, p) = (system.nstates(), system.ninputs(), system.noutputs());
-    DMatrix::from_fn(n + p, n + m, |i, j| {
-        let (block, r, c) = match (i < n, j < n) {
-            (true, true) => (system.a(), i, j),
-            (true, false) => (system.b(), i, j - n),
-            (false, true) => (system.c(), i - n, j),
-            (false, false) => (system.d(), i - n, j - n),
-        };
-        block[(r, c)]
-    })
 }
 
 impl ControlLaw for LpvHinfLaw {

@@ -503,16 +503,30 @@ fn infeasible_hint(e: &Infeasible) -> String {
 }
 
 /// Checks a controller on the user's plant; `Err` says why it fails.
-fn certify(
+/// What [`check_closed_loop`] verified.
+pub(crate) struct ClosedLoopCheck {
+    /// `max Re λ` of `P ⋆ K` (negative).
+    pub abscissa: f64,
+    /// `‖P ⋆ K‖∞` by the level-set method.
+    pub norm: lti::HinfNorm,
+    /// `norm / γ` (at most `1 + CERTIFICATE_SLACK`).
+    pub ratio: f64,
+    /// The stabilising bounded-real solution at `γ (1 + CERTIFICATE_SLACK)`.
+    pub brl: crate::riccati::CareSolution,
+}
+
+/// The closed loop `P ⋆ K` checked by routes independent of the synthesis: its poles, its
+/// H∞ norm by the level-set method (an attained value, at most `γ (1 + slack)`), and, on a
+/// second thread, the bounded-real Riccati equation at `γ (1 + slack)` (a proof of the upper
+/// bound). Shared by the H∞ certificate and the polytopic vertex certificates.
+pub(crate) fn check_closed_loop(
     plant: &StateSpace,
     nmeas: usize,
     ncon: usize,
     controller: &StateSpace,
-    pair: &RiccatiPair,
-    gamma_opt: f64,
-    options: &HinfOptions,
-) -> Result<Certificate, String> {
-    let gamma = pair.gamma;
+    gamma: f64,
+    norm_options: HinfNormOptions,
+) -> Result<ClosedLoopCheck, String> {
     let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
     let abscissa = closed.spectral_abscissa().map_err(|e| e.to_string())?;
     if !(abscissa < 0.0) {
@@ -520,13 +534,7 @@ fn certify(
             "closed loop is not stable (spectral abscissa {abscissa:.3e})"
         ));
     }
-    // Two independent routes, on two threads: the level-set norm (an attained value) and the
-    // bounded-real Riccati equation at γ (1 + slack) (a proof of the upper bound).
     let level = gamma * (1.0 + CERTIFICATE_SLACK);
-    let norm_options = HinfNormOptions {
-        rel_tol: options.norm_rel_tol,
-        ..Default::default()
-    };
     let (norm, brl) = rayon::join(
         || hinf_norm(&closed, norm_options),
         || crate::riccati::bounded_real(&closed, level),
@@ -544,6 +552,34 @@ fn certify(
             "bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:e}) = {level:.9e} does not confirm ‖P ⋆ K‖∞ < {level:.9e}: {e}"
         )
     })?;
+    Ok(ClosedLoopCheck {
+        abscissa,
+        norm,
+        ratio,
+        brl,
+    })
+}
+
+fn certify(
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    controller: &StateSpace,
+    pair: &RiccatiPair,
+    gamma_opt: f64,
+    options: &HinfOptions,
+) -> Result<Certificate, String> {
+    let gamma = pair.gamma;
+    let norm_options = HinfNormOptions {
+        rel_tol: options.norm_rel_tol,
+        ..Default::default()
+    };
+    let ClosedLoopCheck {
+        abscissa,
+        norm,
+        ratio,
+        brl,
+    } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options)?;
     Ok(Certificate {
         gamma,
         gamma_opt,

@@ -30,14 +30,14 @@ pub mod reconstruct;
 
 use faer::Mat;
 use lti::interconnect::{Partition, lft_lower};
-use lti::{HinfNormOptions, StateSpace, hinf_norm};
+use lti::{HinfNormOptions, StateSpace};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::hinf::normalize::{Normalized, normalize};
-use crate::hinf::{CERTIFICATE_SLACK, HinfError, HinfOptions};
+use crate::hinf::{HinfError, HinfOptions};
 use crate::sdp::{LmiMargin, Problem, SdpReport, SdpSettings, SdpStatus};
 use lmi::{Gamma, Variables};
 
@@ -575,7 +575,6 @@ fn synthesize_in_coordinates(
         progress(&format!("vertex controllers and certificates at γ = {gamma:.4e}"));
         match deliver(
             plant,
-            &parts,
             &normalized,
             &scaled_parts,
             gamma_lmi_scaled * factor,
@@ -728,7 +727,6 @@ type Delivered = (
 /// Steps 3–5 at one scaled level γ_s (the user's γ is γ_s γ₀).
 fn deliver(
     plant: &PolytopicPlant,
-    parts: &[Partition],
     normalized: &[Normalized],
     scaled_parts: &[Partition],
     gamma_scaled: f64,
@@ -794,7 +792,6 @@ fn deliver(
         })
         .collect::<Result<Vec<_>, String>>()?;
     let interior = check_interior(
-        parts,
         plant,
         &controllers,
         scaled_parts,
@@ -818,24 +815,12 @@ fn certify_vertex(
     gamma: f64,
     gamma_scaled: f64,
 ) -> Result<VertexCertificate, String> {
-    let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
-    let abscissa = closed.spectral_abscissa().map_err(|e| e.to_string())?;
-    if !(abscissa < 0.0) {
-        return Err(format!(
-            "closed loop is not stable (spectral abscissa {abscissa:.3e})"
-        ));
-    }
-    let level = gamma * (1.0 + CERTIFICATE_SLACK);
-    let norm = hinf_norm(&closed, HinfNormOptions::default()).map_err(|e| format!("H∞ norm: {e}"))?;
-    let ratio = norm.value / gamma;
-    if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
-        return Err(format!(
-            "closed-loop H∞ norm {:.9e} exceeds γ = {gamma:.9e} (ratio {ratio:.9})",
-            norm.value
-        ));
-    }
-    let brl = crate::riccati::bounded_real(&closed, level)
-        .map_err(|e| format!("bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:e}) does not hold: {e}"))?;
+    let crate::hinf::ClosedLoopCheck {
+        abscissa,
+        norm,
+        ratio,
+        brl,
+    } = crate::hinf::check_closed_loop(plant, nmeas, ncon, controller, gamma, HinfNormOptions::default())?;
     let common = reconstruct::bounded_real_margin(scaled_part, scaled_controller, x_cl, gamma_scaled)
         .map_err(|e| e.to_string())?;
     if !(common.min_eigenvalue > 0.0) {
@@ -894,7 +879,6 @@ fn blend_system(weights: &[f64], systems: &[&StateSpace]) -> Result<StateSpace, 
 /// bounded-real LMI with X_cl).
 #[allow(clippy::too_many_arguments)]
 fn check_interior(
-    parts: &[Partition],
     plant: &PolytopicPlant,
     controllers: &[StateSpace],
     scaled_parts: &[Partition],
@@ -903,7 +887,7 @@ fn check_interior(
     gamma_scaled: f64,
     options: &LpvOptions,
 ) -> Result<(f64, f64), String> {
-    let count = parts.len();
+    let count = plant.vertices.len();
     if !count.is_power_of_two() || options.interior_points == 0 {
         return Ok((f64::NAN, f64::NAN));
     }
