@@ -40,8 +40,10 @@ fn paper_mbpd_hinf_plant_as_a_single_vertex_gives_the_riccati_gamma_opt() {
         nmeas: g.nmeas,
         ncon: g.ncon,
     };
+    // γ from the LMI tests alone, not narrowed from the Riccati bound.
     let options = LpvOptions {
-        gamma_rel_tol: 1e-4,
+        gamma_rel_tol: 1e-5,
+        vertex_lower_bound: false,
         ..Default::default()
     };
     let lpv = synthesize_polytopic(&poly, &options).unwrap();
@@ -50,10 +52,7 @@ fn paper_mbpd_hinf_plant_as_a_single_vertex_gives_the_riccati_gamma_opt() {
         "paper MB-PD/H∞ plant: Riccati γ_opt {:.9e}, LMI {:.9e} (rel {rel:.2e}); delivered {:.6e}, norm/γ {:.6}",
         riccati.gamma_opt, lpv.certificate.gamma_lmi, lpv.gamma, lpv.certificate.vertices[0].norm_over_gamma
     );
-    // Measured 1.8e-2 at gamma_rel_tol 1e-4 (3.6e-3 at 1e-6, 35 s): the interior-point solver
-    // stalls near the optimum on this 14-state plant, short of the 1e-4 the issue asks; the
-    // controller is certified.
-    assert!(rel < 5e-2, "relative difference {rel:.3e}");
+    assert!(rel < 1e-4, "relative difference {rel:.3e}");
     assert!(lpv.certificate.gamma_lmi >= riccati.gamma_opt * (1.0 - 1e-6));
     assert!(lpv.certificate.vertices[0].closed_loop_abscissa < 0.0);
 }

@@ -57,7 +57,12 @@ fn single_vertex_matches_riccati_gamma_opt_on_random_plants() {
             nmeas,
             ncon,
         };
-        let lpv = synthesize_polytopic(&poly, &LpvOptions::default())
+        // γ from the LMI tests alone, not narrowed from the Riccati bound.
+        let options = LpvOptions {
+            vertex_lower_bound: false,
+            ..Default::default()
+        };
+        let lpv = synthesize_polytopic(&poly, &options)
             .unwrap_or_else(|e| panic!("seed {seed}: Riccati {:.6e}: {e}", riccati.gamma_opt));
         let rel = (lpv.certificate.gamma_lmi / riccati.gamma_opt - 1.0).abs();
         eprintln!(
@@ -79,8 +84,6 @@ fn single_vertex_matches_riccati_gamma_opt_on_random_plants() {
         worst = worst.max(rel);
         within += usize::from(rel < 1e-4);
     }
-    // Measured: 38 of 40 within 1e-4 (most near 1e-6); the two others at 6.8e-4 and 2.3e-3,
-    // where the interior-point solver stalls near the optimum (reduced accuracy).
-    assert!(within >= 36, "only {within} of 40 within 1e-4");
-    assert!(worst < 1e-2, "worst relative difference {worst:.3e}");
+    assert!(within == 40, "only {within} of 40 within 1e-4");
+    eprintln!("worst relative difference {worst:.3e}");
 }

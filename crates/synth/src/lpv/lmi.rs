@@ -2,7 +2,7 @@
 //! as `hinfgs` solves them: common R, S; at each vertex the two LMIs projected on the null
 //! spaces of `[B2ᵀ D12ᵀ]` and `[C2 D21]`; and `[R I; I S] ⪰ 0` (2^(l+1) + 1 LMIs).
 
-use faer::{Mat, MatRef};
+use faer::{Mat, MatRef, Side};
 use lti::interconnect::Partition;
 
 use super::LpvError;
@@ -54,6 +54,82 @@ impl Gamma {
     }
 }
 
+/// The coordinates the LMIs are posed in: R = T_R R̃ T_Rᵀ and S = T_S S̃ T_Sᵀ, with R̃ and
+/// S̃ the SDP's variables. The R-side LMIs are then those of the plant in the state
+/// coordinates T_R⁻¹x, the S-side LMIs those in T_Sᵀx, and `[R I; I S] ⪰ 0` becomes
+/// `[R̃ M; Mᵀ S̃] ⪰ 0` with M = T_R⁻¹T_S⁻ᵀ (a congruence by diag(T_R⁻¹, T_S⁻¹)): an
+/// exact reformulation. With T_R, T_S the Cholesky factors of an earlier solution R₀, S₀,
+/// the SDP sees data of the size of that solution (R̃ ≈ S̃ ≈ I near it) instead of entries
+/// of 1e6 beside margins of 1e-6; see the narrowing of γ in the parent module).
+#[derive(Debug, Clone)]
+pub struct Coordinates {
+    /// (T_R, T_R⁻¹, T_S, T_S⁻¹); `None`: the identity.
+    factors: Option<[Mat<f64>; 4]>,
+}
+
+impl Coordinates {
+    /// R̃ = R, S̃ = S.
+    pub fn identity() -> Self {
+        Self { factors: None }
+    }
+
+    /// T_R, T_S the Cholesky factors of R₀, S₀; `None` unless both are positive definite.
+    pub fn around(r0: &Mat<f64>, s0: &Mat<f64>) -> Option<Self> {
+        let factor = |m: &Mat<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
+            let sym = lti::linalg::symmetric_part(m.as_ref());
+            let l = sym.as_ref().llt(Side::Lower).ok()?.L().to_owned();
+            let l_inv = lti::linalg::inverse("Cholesky factor", l.as_ref()).ok()?;
+            let finite = |m: &Mat<f64>| (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()));
+            (finite(&l) && finite(&l_inv)).then_some((l, l_inv))
+        };
+        let (tr, tr_inv) = factor(r0)?;
+        let (ts, ts_inv) = factor(s0)?;
+        Some(Self {
+            factors: Some([tr, tr_inv, ts, ts_inv]),
+        })
+    }
+
+    /// Whether these are the plant's own coordinates.
+    pub fn is_identity(&self) -> bool {
+        self.factors.is_none()
+    }
+
+    /// The plant in the R side's state coordinates T_R⁻¹x.
+    fn r_side(&self, p: &Partition) -> Partition {
+        match &self.factors {
+            Some([tr, tr_inv, ..]) => super::balance::transform(p, tr_inv, tr),
+            None => p.clone(),
+        }
+    }
+
+    /// The plant in the S side's state coordinates T_Sᵀx.
+    fn s_side(&self, p: &Partition) -> Partition {
+        match &self.factors {
+            Some([.., ts, ts_inv]) => super::balance::transform(p, &transpose(ts), &transpose(ts_inv)),
+            None => p.clone(),
+        }
+    }
+
+    /// M = T_R⁻¹T_S⁻ᵀ of the coupling LMI.
+    fn coupling(&self, n: usize) -> Mat<f64> {
+        match &self.factors {
+            Some([_, tr_inv, _, ts_inv]) => tr_inv * ts_inv.transpose(),
+            None => identity(n),
+        }
+    }
+
+    /// R = T_R R̃ T_Rᵀ and S = T_S S̃ T_Sᵀ from the SDP's R̃, S̃.
+    pub fn original(&self, r: Mat<f64>, s: Mat<f64>) -> (Mat<f64>, Mat<f64>) {
+        match &self.factors {
+            Some([tr, _, ts, _]) => (
+                lti::linalg::symmetric_part((tr * &r * tr.transpose()).as_ref()),
+                lti::linalg::symmetric_part((ts * &s * ts.transpose()).as_ref()),
+            ),
+            None => (r, s),
+        }
+    }
+}
+
 /// The n×n identity.
 pub fn identity(n: usize) -> Mat<f64> {
     Mat::from_fn(n, n, |i, j| if i == j { 1.0 } else { 0.0 })
@@ -89,20 +165,23 @@ fn negative_lmi(
     problem.lmi(name, f).map_err(sdp)
 }
 
-/// Adds the two projected LMIs of one vertex (normalised, scaled plant `p`).
+/// Adds the two projected LMIs of one vertex (normalised, scaled plant `plant`), posed in
+/// `coordinates`.
 pub fn add_vertex_lmis(
     problem: &mut Problem,
     vertex: usize,
-    p: &Partition,
+    plant: &Partition,
+    coordinates: &Coordinates,
     v: &Variables,
 ) -> Result<(), LpvError> {
-    let (nw, nz) = (p.nw(), p.nz());
+    let (nw, nz) = (plant.nw(), plant.nz());
     let r = Affine::sym(v.r);
     let s = Affine::sym(v.s);
     let cst = |m: &Mat<f64>| Affine::constant(m.clone());
 
     // R side: [A R + R Aᵀ, R C1ᵀ, B1; C1 R, −γI, D11; B1ᵀ, D11ᵀ, −γI], projected on
     // diag(N_R, I) with N_R a basis of null([B2ᵀ D12ᵀ]).
+    let p = &coordinates.r_side(plant);
     let ar = r.left(&p.a).map_err(sdp)?.herm().map_err(sdp)?;
     let rc = r.right(&transpose(&p.c1)).map_err(sdp)?;
     let m_r = Affine::block(&[
@@ -126,6 +205,7 @@ pub fn add_vertex_lmis(
 
     // S side: [Aᵀ S + S A, S B1, C1ᵀ; B1ᵀ S, −γI, D11ᵀ; C1, D11, −γI], projected on
     // diag(N_S, I) with N_S a basis of null([C2 D21]).
+    let p = &coordinates.s_side(plant);
     let sa = s.right(&p.a).map_err(sdp)?.herm().map_err(sdp)?;
     let sb = s.right(&p.b1).map_err(sdp)?;
     let m_s = Affine::block(&[
@@ -144,11 +224,17 @@ pub fn add_vertex_lmis(
     negative_lmi(problem, format!("vertex {vertex}: S"), &proj_s, &m_s, v.margin)
 }
 
-/// Adds `[R I; I S] ⪰ t I` (or ⪰ 0 without a margin).
-pub fn add_coupling_lmi(problem: &mut Problem, n: usize, v: &Variables) -> Result<(), LpvError> {
+/// Adds `[R I; I S] ⪰ t I` (or ⪰ 0 without a margin), posed in `coordinates`.
+pub fn add_coupling_lmi(
+    problem: &mut Problem,
+    n: usize,
+    coordinates: &Coordinates,
+    v: &Variables,
+) -> Result<(), LpvError> {
+    let m = coordinates.coupling(n);
     let mut f = Affine::block(&[
-        vec![Affine::sym(v.r), Affine::identity(n, 1.0)],
-        vec![Affine::identity(n, 1.0), Affine::sym(v.s)],
+        vec![Affine::sym(v.r), Affine::constant(m.clone())],
+        vec![Affine::constant(transpose(&m)), Affine::sym(v.s)],
     ])
     .map_err(sdp)?;
     if let Some(t) = v.margin {

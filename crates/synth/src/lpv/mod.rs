@@ -39,7 +39,7 @@ use thiserror::Error;
 use crate::hinf::normalize::{Normalized, normalize};
 use crate::hinf::{HinfError, HinfOptions};
 use crate::sdp::{LmiMargin, Problem, SdpReport, SdpSettings, SdpStatus};
-use lmi::{Gamma, Variables};
+use lmi::{Coordinates, Gamma, Variables};
 
 /// Errors of polytopic synthesis.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -170,6 +170,11 @@ pub struct LpvOptions {
     pub gamma_scale: Option<f64>,
     /// Balance the states before the LMI solve (see `balance`; default true).
     pub balance_states: bool,
+    /// Narrow γ from the largest vertex Riccati γ_opt, a proven lower bound (default true);
+    /// with false, from a level the LMI centring tests themselves call infeasible, so that
+    /// γ_lmi comes from the LMIs alone (an independent route to compare with the Riccati
+    /// γ_opt). Without any vertex γ_opt the LMI tests are used either way.
+    pub vertex_lower_bound: bool,
     /// The SDP solver's settings.
     pub sdp: SdpSettings,
 }
@@ -186,6 +191,7 @@ impl Default for LpvOptions {
             interior_points: 64,
             gamma_scale: None,
             balance_states: true,
+            vertex_lower_bound: true,
             sdp: SdpSettings::default(),
         }
     }
@@ -508,10 +514,11 @@ fn synthesize_in_coordinates(
     let Gamma::Variable(g) = vars.gamma else {
         unreachable!("γ was just made a variable")
     };
+    let plain = Coordinates::identity();
     for (k, p) in scaled_parts.iter().enumerate() {
-        lmi::add_vertex_lmis(&mut problem, k, p, &vars)?;
+        lmi::add_vertex_lmis(&mut problem, k, p, &plain, &vars)?;
     }
-    lmi::add_coupling_lmi(&mut problem, n, &vars)?;
+    lmi::add_coupling_lmi(&mut problem, n, &plain, &vars)?;
     let lmi_count = problem.lmi_count();
     lmi::add_bound(&mut problem, "R", vars.r, options.variable_bound)?;
     lmi::add_bound(&mut problem, "S", vars.s, options.variable_bound)?;
@@ -547,7 +554,11 @@ fn synthesize_in_coordinates(
     // feasible level above it) by the centring test, then narrow down towards the vertex bound.
     let mut gamma_lmi_scaled = solved.scalar(g);
     let mut confirm = 0;
-    while !(centre(&scaled_parts, gamma_lmi_scaled, options)?.margin > MARGIN_FLOOR) {
+    let confirmed = loop {
+        let c = centre(&scaled_parts, gamma_lmi_scaled, &plain, options)?;
+        if c.margin > MARGIN_FLOOR {
+            break c;
+        }
         confirm += 1;
         if confirm > 20 {
             return Err(LpvError::Numerical {
@@ -558,12 +569,18 @@ fn synthesize_in_coordinates(
             });
         }
         gamma_lmi_scaled *= 1.0 + options.gamma_rel_tol * f64::from(1u32 << confirm.min(20));
-    }
-    // The vertex bound in scaled units (1 unless lpv.gamma_scale sets another γ₀).
-    let lower_scaled = gamma_vertex_max / gamma_scale;
-    if lower_scaled > 0.0 && gamma_lmi_scaled > lower_scaled {
-        progress("narrowing γ by centring tests");
-        gamma_lmi_scaled = refine_gamma(&scaled_parts, lower_scaled, gamma_lmi_scaled, options)?;
+    };
+    // Narrowing from the vertex bound (in scaled units, 1 unless lpv.gamma_scale sets another
+    // γ₀), or from a level the LMI tests call infeasible.
+    progress("narrowing γ by centring tests");
+    let mut narrowing = Narrowing::new(&scaled_parts, &confirmed, options);
+    let (lower_scaled, upper_scaled) = if options.vertex_lower_bound && gamma_vertex_max > 0.0 {
+        (gamma_vertex_max / gamma_scale, gamma_lmi_scaled)
+    } else {
+        narrowing.lower_end(gamma_lmi_scaled)?
+    };
+    if upper_scaled > lower_scaled {
+        gamma_lmi_scaled = narrowing.bisect(lower_scaled, upper_scaled)?;
     }
     let gamma_lmi = gamma_lmi_scaled * gamma_scale;
 
@@ -630,9 +647,15 @@ struct Centred {
     report: SdpReport,
 }
 
-/// Maximises the margin t with which every LMI holds at a fixed scaled γ (t ≤ 1; R, S
-/// bounded): the point furthest inside the feasible set, and a feasibility test (t > 0).
-fn centre(scaled_parts: &[Partition], gamma_scaled: f64, options: &LpvOptions) -> Result<Centred, LpvError> {
+/// Maximises the margin t with which every LMI, posed in `coordinates`, holds at a fixed
+/// scaled γ (t ≤ 1; R̃, S̃ bounded): the point furthest inside the feasible set, and a
+/// feasibility test (t > 0). R and S are returned in the plant's coordinates.
+fn centre(
+    scaled_parts: &[Partition],
+    gamma_scaled: f64,
+    coordinates: &Coordinates,
+    options: &LpvOptions,
+) -> Result<Centred, LpvError> {
     let n = scaled_parts[0].a.nrows();
     let mut problem = Problem::new();
     let t = problem.scalar();
@@ -643,11 +666,16 @@ fn centre(scaled_parts: &[Partition], gamma_scaled: f64, options: &LpvOptions) -
         margin: Some(t),
     };
     for (k, p) in scaled_parts.iter().enumerate() {
-        lmi::add_vertex_lmis(&mut problem, k, p, &vars)?;
+        lmi::add_vertex_lmis(&mut problem, k, p, coordinates, &vars)?;
     }
-    lmi::add_coupling_lmi(&mut problem, n, &vars)?;
-    lmi::add_bound(&mut problem, "R", vars.r, options.variable_bound)?;
-    lmi::add_bound(&mut problem, "S", vars.s, options.variable_bound)?;
+    lmi::add_coupling_lmi(&mut problem, n, coordinates, &vars)?;
+    let bound = if coordinates.is_identity() {
+        options.variable_bound
+    } else {
+        COORDINATE_BOUND
+    };
+    lmi::add_bound(&mut problem, "R", vars.r, bound)?;
+    lmi::add_bound(&mut problem, "S", vars.s, bound)?;
     problem.upper_bound(t, 1.0);
     problem.minimize_scalar(t, -1.0);
     problem.minimize_trace(vars.r, options.trace_weight);
@@ -664,9 +692,10 @@ fn centre(scaled_parts: &[Partition], gamma_scaled: f64, options: &LpvOptions) -
         .take(problem.lmi_count() - 2)
         .map(|l| l.min_eigenvalue + stated)
         .fold(f64::INFINITY, f64::min);
+    let (r, s) = coordinates.original(solved.sym(vars.r), solved.sym(vars.s));
     Ok(Centred {
-        r: solved.sym(vars.r),
-        s: solved.sym(vars.s),
+        r,
+        s,
         margin: if solved.report.status.is_solved() {
             actual
         } else {
@@ -676,24 +705,92 @@ fn centre(scaled_parts: &[Partition], gamma_scaled: f64, options: &LpvOptions) -
     })
 }
 
-/// Narrows [lower, upper] (scaled γ, upper feasible) by bisection on the centring test until
-/// upper/lower − 1 ≤ rel_tol: the γ minimisation alone stops early on near-singular R, S.
-fn refine_gamma(
-    scaled_parts: &[Partition],
-    lower: f64,
-    upper: f64,
-    options: &LpvOptions,
-) -> Result<f64, LpvError> {
-    let (mut lo, mut hi) = (lower, upper);
-    while hi / lo - 1.0 > options.gamma_rel_tol {
-        let mid = 0.5 * (lo + hi);
-        if centre(scaled_parts, mid, options)?.margin > MARGIN_FLOOR {
-            hi = mid;
-        } else {
-            lo = mid;
+/// β of R̃, S̃ ⪯ β I in the coordinates of an earlier centre (where that centre is
+/// R̃ = S̃ = I): each narrowing step may grow R and S a hundredfold along any direction. The
+/// solver failed numerically with 1e4 and 1e8 on the paper's MB-PD/H∞ plant.
+const COORDINATE_BOUND: f64 = 1e2;
+
+/// Relative step below the minimised γ where the LMI-only narrowing looks for an
+/// infeasible level.
+const LOWER_STEP: f64 = 1e-2;
+
+/// Feasibility tests of γ levels by centring, each posed in the [`Coordinates`] of the last
+/// feasible centre.
+///
+/// Near the optimum R and S grow large in some directions (entries of 1e6 beside margins
+/// of 1e-6 on the paper's MB-PD/H∞ plant), beyond what the solver resolves in the plant's
+/// coordinates: it then calls feasible levels infeasible. In the coordinates of the last
+/// feasible centre that centre is R̃ = S̃ = I: the same LMIs, exactly, with well-scaled data.
+/// A level counts as infeasible only when it fails in those coordinates and in the plant's
+/// own.
+struct Narrowing<'a> {
+    scaled_parts: &'a [Partition],
+    options: &'a LpvOptions,
+    around: Option<Coordinates>,
+}
+
+impl<'a> Narrowing<'a> {
+    fn new(scaled_parts: &'a [Partition], feasible: &Centred, options: &'a LpvOptions) -> Self {
+        Self {
+            scaled_parts,
+            options,
+            around: Coordinates::around(&feasible.r, &feasible.s),
         }
     }
-    Ok(hi)
+
+    /// Whether the LMIs hold strictly at the scaled level γ (margin above [`MARGIN_FLOOR`]).
+    fn feasible(&mut self, gamma_scaled: f64) -> Result<bool, LpvError> {
+        let plain = Coordinates::identity();
+        let mut test = centre(
+            self.scaled_parts,
+            gamma_scaled,
+            self.around.as_ref().unwrap_or(&plain),
+            self.options,
+        )?;
+        if !(test.margin > MARGIN_FLOOR) && self.around.is_some() {
+            test = centre(self.scaled_parts, gamma_scaled, &plain, self.options)?;
+        }
+        let feasible = test.margin > MARGIN_FLOOR;
+        if feasible {
+            self.around = Coordinates::around(&test.r, &test.s).or(self.around.take());
+        }
+        Ok(feasible)
+    }
+
+    /// A level below `upper` (feasible) that the tests call infeasible, from LMI tests alone:
+    /// LOWER_STEP below it, then down by halves. Returns (lower, upper), upper lowered to
+    /// any level found feasible on the way.
+    fn lower_end(&mut self, upper: f64) -> Result<(f64, f64), LpvError> {
+        let mut hi = upper;
+        let mut lo = upper * (1.0 - LOWER_STEP);
+        for _ in 0..20 {
+            if !self.feasible(lo)? {
+                return Ok((lo, hi));
+            }
+            hi = lo;
+            lo *= 0.5;
+        }
+        Err(LpvError::Numerical {
+            what: format!(
+                "the centring test calls every γ feasible down to {lo:.3e} (scaled), far below the minimised γ {upper:.6e}: the LMI problem is badly posed; set lpv.gamma_scale near the expected γ"
+            ),
+        })
+    }
+
+    /// Narrows [lower, upper] (scaled γ, upper feasible) by bisection until
+    /// upper/lower − 1 ≤ rel_tol: the γ minimisation alone stops early on near-singular R, S.
+    fn bisect(&mut self, lower: f64, upper: f64) -> Result<f64, LpvError> {
+        let (mut lo, mut hi) = (lower, upper);
+        while hi / lo - 1.0 > self.options.gamma_rel_tol {
+            let mid = 0.5 * (lo + hi);
+            if self.feasible(mid)? {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(hi)
+    }
 }
 
 /// The scaled vertex plants in the coordinates of [`balance`], from the Riccati solutions of
@@ -736,7 +833,7 @@ fn deliver(
     let gamma = gamma_scaled * gamma_scale;
     // Step 3: centring.
     let text = |e: LpvError| e.to_string();
-    let centred = centre(scaled_parts, gamma_scaled, options).map_err(text)?;
+    let centred = centre(scaled_parts, gamma_scaled, &Coordinates::identity(), options).map_err(text)?;
     if !(centred.margin > MARGIN_FLOOR) {
         return Err(format!(
             "centring at γ = {gamma:.6e} found no strictly feasible point (margin {:.3e}, solver {:?})",
