@@ -37,7 +37,11 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
-    let controllers = sim::study::controllers(&setup, &args.controllers).with_context(|| {
+    let spinner = crate::step_spinner(args.quiet);
+    let progress = |step: &str| spinner.set_message(step.to_string());
+    let controllers = sim::study::controllers_reporting(&setup, &args.controllers, &progress);
+    spinner.finish_and_clear();
+    let controllers = controllers.with_context(|| {
         format!(
             "bringing the controllers in {} up to date",
             args.controllers.display()

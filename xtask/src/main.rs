@@ -1,14 +1,31 @@
 //! `cargo xtask …`: the command line of the toolchain. Thin: parses, calls the crates, prints.
 
+use std::io::IsTerminal;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 
 mod evaluate;
 mod inspect;
 mod model;
 mod simulate;
 mod synth_cmd;
+
+/// A spinner showing the current step of a long synthesis, on a terminal only and not with
+/// `--quiet` (hidden otherwise).
+fn step_spinner(quiet: bool) -> ProgressBar {
+    if quiet || !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let bar = ProgressBar::new_spinner();
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {elapsed} {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+    );
+    bar.enable_steady_tick(std::time::Duration::from_millis(120));
+    bar
+}
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "Robust control of free-floating space manipulators")]

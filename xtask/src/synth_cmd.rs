@@ -2,10 +2,7 @@
 
 use std::path::PathBuf;
 
-use std::io::IsTerminal;
-
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 use synth::controller_file::{HinfController, MbPdController, PolytopicController};
 use synth::design::Design;
 
@@ -29,17 +26,7 @@ pub struct Args {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let design = Design::load(&args.design)?;
     // LMI syntheses take seconds: a spinner with the current step on a terminal.
-    let spinner = if !args.quiet && std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new_spinner();
-        bar.set_style(
-            ProgressStyle::with_template("{spinner} {elapsed} {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_spinner()),
-        );
-        bar.enable_steady_tick(std::time::Duration::from_millis(120));
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let spinner = crate::step_spinner(args.quiet);
     let progress = |step: &str| spinner.set_message(step.to_string());
     let file = synth::pipeline::synthesize_design_reporting(&design, &progress);
     spinner.finish_and_clear();

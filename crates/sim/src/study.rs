@@ -42,6 +42,16 @@ fn current_controller(path: &Path, hash: &str) -> Option<ControllerFile> {
 /// The controllers of the scenario's designs, synthesising (and writing to
 /// `controllers_dir`) those whose file is missing, unreadable or out of date.
 pub fn controllers(setup: &Setup, controllers_dir: &Path) -> Result<Vec<StudyController>, SimError> {
+    controllers_reporting(setup, controllers_dir, &|_| {})
+}
+
+/// [`controllers`], telling `progress` which design is synthesised and which step of it runs
+/// (for a progress display).
+pub fn controllers_reporting(
+    setup: &Setup,
+    controllers_dir: &Path,
+    progress: synth::lpv::Progress<'_>,
+) -> Result<Vec<StudyController>, SimError> {
     setup
         .scenario
         .file
@@ -55,7 +65,10 @@ pub fn controllers(setup: &Setup, controllers_dir: &Path) -> Result<Vec<StudyCon
             let (file, synthesised) = match current_controller(&controller_path, &hash) {
                 Some(file) => (file, false),
                 None => {
-                    let file = synth::pipeline::synthesize_design(&design)?;
+                    let name = &design.file.name;
+                    progress(&format!("synthesising {name}"));
+                    let step = |s: &str| progress(&format!("synthesising {name}: {s}"));
+                    let file = synth::pipeline::synthesize_design_reporting(&design, &step)?;
                     file.write(controllers_dir)?;
                     (file, true)
                 }

@@ -12,8 +12,15 @@
 //!    `B1/√γ₀`, `C1/√γ₀`, `D11/γ₀`, so that the LMIs are solved for γ near 1.
 //! 2. **γ LMI problem**: minimise γ + ε (tr R + tr S) subject to the 2^(l+1) vertex LMIs
 //!    and `[R I; I S] ⪰ 0` ([`lmi`]), with R, S ⪯ β I (the bound `hinfgs` uses too).
-//! 3. **Centring**: at γ = γ_lmi (1 + backoff), maximise the margin t with which every LMI
-//!    holds strictly, so that the controllers are built from an interior point.
+//!    The minimised γ is confirmed by a centring test (maximise the margin t with which every
+//!    LMI holds strictly; t > 0 is feasibility), then narrowed by bisection on centring tests
+//!    from the largest vertex Riccati γ_opt (or, with `vertex_lower_bound: false`, from a
+//!    level the tests call infeasible). Each test is posed in the coordinates of the last
+//!    feasible centre (R = T_R R̃ T_Rᵀ, S = T_S S̃ T_Sᵀ, an exact reformulation; see
+//!    [`lmi::Coordinates`]): near the optimum R and S grow to 1e6 in some directions, and in
+//!    the plant's coordinates the solver then calls feasible levels infeasible.
+//! 3. **Centring**: at γ = γ_lmi (1 + backoff), maximise the margin t in the plant's
+//!    coordinates, so that the controllers are built from an interior point of moderate size.
 //! 4. **Vertex controllers** from R, S through the common closed-loop Lyapunov matrix X_cl
 //!    ([`reconstruct`]).
 //! 5. **Certificate**, on the user's vertex plants: each closed loop stable, its H∞ norm by
