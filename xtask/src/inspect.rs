@@ -1,4 +1,4 @@
-//! `cargo xtask inspect CONTROLLER.ron [--json] [--export m|json]`.
+//! `cargo xtask inspect CONTROLLER.ron [--json] [--export m|json [--vertex K]]`.
 
 use std::path::PathBuf;
 
@@ -32,6 +32,9 @@ pub struct Args {
     /// Where to write the export (default: next to the controller file, `.m` or `.json`).
     #[arg(long, requires = "export")]
     output: Option<PathBuf>,
+    /// For a polytopic controller: export only vertex K (from 0) instead of all vertices.
+    #[arg(long, requires = "export")]
+    vertex: Option<usize>,
 }
 
 /// Shows, prints as JSON, or exports a controller; or shows a design's weights.
@@ -202,25 +205,49 @@ fn print_summary(file: &ControllerFile) {
     }
 }
 
+/// What `--export` writes: one realization, or all vertices of a polytopic controller.
+enum Exported<'a> {
+    Single(&'a Realization),
+    Vertices(Vec<&'a Realization>),
+}
+
 fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<()> {
-    let Some(h) = file.controller.hinf() else {
-        if file.controller.polytopic().is_some() {
-            anyhow::bail!(
-                "{}: a {} controller has one realization per vertex; --export writes a single one: use `inspect --json` (field `vertices`)",
+    let what = match (file.controller.hinf(), file.controller.polytopic(), args.vertex) {
+        (Some(h), _, None) => Exported::Single(&h.controller),
+        (None, Some(p), None) => Exported::Vertices(p.vertices.iter().map(|v| &v.controller).collect()),
+        (None, Some(p), Some(k)) => match p.vertices.get(k) {
+            Some(v) => Exported::Single(&v.controller),
+            None => anyhow::bail!(
+                "{}: --vertex {k} is out of range: the controller has {} vertices, 0 to {}",
                 args.file.display(),
-                file.controller.kind_name()
-            );
-        }
-        anyhow::bail!(
+                p.vertices.len(),
+                p.vertices.len().saturating_sub(1)
+            ),
+        },
+        (Some(_), _, Some(_)) => anyhow::bail!(
+            "{}: --vertex applies to polytopic controllers; a {} controller has one realization",
+            args.file.display(),
+            file.controller.kind_name()
+        ),
+        (None, None, _) => anyhow::bail!(
             "{}: a {} controller has no state-space realization to export (only H∞ kinds do)",
             args.file.display(),
             file.controller.kind_name()
-        );
+        ),
     };
-    let r = &h.controller;
-    let (text, ext) = match format {
-        Export::M => (octave_script(&file.name, r), "m"),
-        Export::Json => (serde_json::to_string_pretty(&realization_json(r))? + "\n", "json"),
+    let (text, ext) = match (format, &what) {
+        (Export::M, Exported::Single(r)) => (octave_script(&file.name, r), "m"),
+        (Export::M, Exported::Vertices(rs)) => (octave_vertices(&file.name, rs), "m"),
+        (Export::Json, Exported::Single(r)) => {
+            (serde_json::to_string_pretty(&realization_json(r))? + "\n", "json")
+        }
+        (Export::Json, Exported::Vertices(rs)) => {
+            let vertices: Vec<Value> = rs.iter().map(|r| realization_json(r)).collect();
+            (
+                serde_json::to_string_pretty(&json!({ "vertices": vertices }))? + "\n",
+                "json",
+            )
+        }
     };
     let path = args.output.clone().unwrap_or_else(|| {
         let stem = args
@@ -229,14 +256,16 @@ fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<
             .and_then(|s| s.to_str())
             .unwrap_or("controller");
         let stem = stem.strip_suffix(".ron").unwrap_or(stem);
-        args.file.with_file_name(format!("{stem}.{ext}"))
+        let suffix = args.vertex.map_or_else(String::new, |k| format!(".vertex{k}"));
+        args.file.with_file_name(format!("{stem}{suffix}.{ext}"))
     });
     std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
     println!("{}", path.display());
     Ok(())
 }
 
-fn octave_script(name: &str, r: &Realization) -> String {
+/// `A = …; B = …; C = …; D = …;` for one realization, with its reshapes.
+fn octave_matrices(r: &Realization) -> String {
     let mat = |m: &synth::matrix_rows::MatrixRows, cols: usize| -> String {
         if m.nrows() == 0 {
             return format!("zeros(0, {cols})");
@@ -256,13 +285,37 @@ fn octave_script(name: &str, r: &Realization) -> String {
     let n = r.a.nrows();
     let (ny, nu) = (r.d.nrows(), r.d.ncols());
     format!(
-        "% Controller {name}: u = K y, exported by ffsms toolchain {}.\nA = {};\nB = {};\nC = {};\nD = {};\nA = reshape(A, {n}, {n}); B = reshape(B, {n}, {nu}); C = reshape(C, {ny}, {n});\nK = ss(A, B, C, D);\n",
-        env!("CARGO_PKG_VERSION"),
+        "A = {};\nB = {};\nC = {};\nD = {};\nA = reshape(A, {n}, {n}); B = reshape(B, {n}, {nu}); C = reshape(C, {ny}, {n});\n",
         mat(&r.a, n),
         mat(&r.b, nu),
         mat(&r.c, n),
         mat(&r.d, nu),
     )
+}
+
+fn octave_script(name: &str, r: &Realization) -> String {
+    format!(
+        "% Controller {name}: u = K y, exported by ffsms toolchain {}.\n{}K = ss(A, B, C, D);\n",
+        env!("CARGO_PKG_VERSION"),
+        octave_matrices(r)
+    )
+}
+
+/// All vertex controllers as `K{k}` (k = 1 … N for vertex k − 1).
+fn octave_vertices(name: &str, rs: &[&Realization]) -> String {
+    let mut text = format!(
+        "% Vertex controllers of {name}, exported by ffsms toolchain {}: K{{k}} is the controller\n% of vertex k - 1, u = K{{k}} y. They share one state basis: blend A, B, C, D entrywise\n% with the polytopic coordinates (36)-(38).\nK = cell(1, {});\n",
+        env!("CARGO_PKG_VERSION"),
+        rs.len()
+    );
+    for (k, r) in rs.iter().enumerate() {
+        text += &format!(
+            "% vertex {k}\n{}K{{{}}} = ss(A, B, C, D);\n",
+            octave_matrices(r),
+            k + 1
+        );
+    }
+    text
 }
 
 /// Whether a file is a controller file (it carries the format tag) rather than a design.

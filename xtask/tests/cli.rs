@@ -639,3 +639,59 @@ fn polytope_example_synthesises_and_inspects_with_vertices() {
     );
     assert_eq!(v["lmi_count"], 5);
 }
+
+#[test]
+fn polytopic_export_writes_every_vertex_or_the_one_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("poly.ron"), POLYTOPE).unwrap();
+    let out = run(&["synth", "poly.ron", "--out", "."], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let file = "poly_example.controller.ron";
+    let out = run(&["inspect", file, "--json"], dir.path());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+
+    // All vertices, as JSON and as an Octave script with K{1}, K{2}.
+    let out = run(&["inspect", file, "--export", "json"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let all: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("poly_example.controller.json")).unwrap(),
+    )
+    .unwrap();
+    let exported = all["vertices"].as_array().unwrap();
+    assert_eq!(exported.len(), 2);
+    for (k, e) in exported.iter().enumerate() {
+        for key in ["a", "b", "c", "d"] {
+            assert_eq!(e[key], v["vertices"][k]["controller"][key], "vertex {k} {key}");
+        }
+    }
+    let out = run(&["inspect", file, "--export", "m"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let script = std::fs::read_to_string(dir.path().join("poly_example.controller.m")).unwrap();
+    assert!(script.contains("K{1} = ss(A, B, C, D)") && script.contains("K{2} = ss(A, B, C, D)"));
+
+    // One vertex.
+    let out = run(
+        &["inspect", file, "--export", "json", "--vertex", "1"],
+        dir.path(),
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let one: Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("poly_example.controller.vertex1.json")).unwrap(),
+    )
+    .unwrap();
+    for key in ["a", "b", "c", "d"] {
+        assert_eq!(one[key], v["vertices"][1]["controller"][key], "{key}");
+    }
+
+    // Out of range: a clean error that gives the range.
+    let out = run(&["inspect", file, "--export", "m", "--vertex", "2"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && out.status.code() != Some(101),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("--vertex 2") && stderr.contains("0 to 1"),
+        "{stderr}"
+    );
+}
