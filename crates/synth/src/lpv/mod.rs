@@ -559,7 +559,14 @@ fn synthesize_in_coordinates(
     }
     // The minimised γ is feasible only to the solver's accuracy: confirm it (or the smallest
     // feasible level above it) by the centring test, then narrow down towards the vertex bound.
-    let mut gamma_lmi_scaled = solved.scalar(g);
+    // The vertex bound in scaled units (1 unless lpv.gamma_scale sets another γ₀): no level
+    // below it is feasible, so confirmation starts no lower than just above it.
+    let vertex_bound =
+        (options.vertex_lower_bound && gamma_vertex_max > 0.0).then(|| gamma_vertex_max / gamma_scale);
+    let mut gamma_lmi_scaled = match vertex_bound {
+        Some(lower) => solved.scalar(g).max(lower * (1.0 + options.gamma_rel_tol)),
+        None => solved.scalar(g),
+    };
     let mut confirm = 0;
     let confirmed = loop {
         let c = centre(&scaled_parts, gamma_lmi_scaled, &plain, options)?;
@@ -577,14 +584,12 @@ fn synthesize_in_coordinates(
         }
         gamma_lmi_scaled *= 1.0 + options.gamma_rel_tol * f64::from(1u32 << confirm.min(20));
     };
-    // Narrowing from the vertex bound (in scaled units, 1 unless lpv.gamma_scale sets another
-    // γ₀), or from a level the LMI tests call infeasible.
+    // Narrowing from the vertex bound, or from a level the LMI tests call infeasible.
     progress("narrowing γ by centring tests");
     let mut narrowing = Narrowing::new(&scaled_parts, &confirmed, options);
-    let (lower_scaled, upper_scaled) = if options.vertex_lower_bound && gamma_vertex_max > 0.0 {
-        (gamma_vertex_max / gamma_scale, gamma_lmi_scaled)
-    } else {
-        narrowing.lower_end(gamma_lmi_scaled)?
+    let (lower_scaled, upper_scaled) = match vertex_bound {
+        Some(lower) => (lower, gamma_lmi_scaled),
+        None => narrowing.lower_end(gamma_lmi_scaled)?,
     };
     if upper_scaled > lower_scaled {
         gamma_lmi_scaled = narrowing.bisect(lower_scaled, upper_scaled)?;
