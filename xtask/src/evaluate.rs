@@ -38,6 +38,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
     let spinner = crate::step_spinner(args.quiet);
+    spinner.set_message("checking the controller files");
     let progress = |step: &str| spinner.set_message(step.to_string());
     let controllers = sim::study::controllers_reporting(&setup, &args.controllers, &progress);
     spinner.finish_and_clear();

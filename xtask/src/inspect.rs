@@ -1,4 +1,5 @@
-//! `cargo xtask inspect CONTROLLER.ron [--json] [--export m|json [--vertex K]]`.
+//! `cargo xtask inspect CONTROLLER.ron [--json] [--export m|json [--vertex K] [--output PATH]]`,
+//! or `cargo xtask inspect DESIGN.ron [--frequency W]`.
 
 use std::path::PathBuf;
 
@@ -40,6 +41,13 @@ pub struct Args {
 /// Shows, prints as JSON, or exports a controller; or shows a design's weights.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     if !is_controller_file(&args.file)? {
+        if args.export.is_some() || args.json {
+            anyhow::bail!(
+                "{} is a design file: --export and --json apply to controller files; run `cargo xtask synth {}` first and inspect the controller file it writes",
+                args.file.display(),
+                args.file.display()
+            );
+        }
         return inspect_design(args);
     }
     let file = ControllerFile::load(&args.file)?;
@@ -214,6 +222,10 @@ enum Exported<'a> {
 fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<()> {
     let what = match (file.controller.hinf(), file.controller.polytopic(), args.vertex) {
         (Some(h), _, None) => Exported::Single(&h.controller),
+        (None, Some(p), _) if p.vertices.is_empty() => anyhow::bail!(
+            "{}: the polytopic controller has no vertices; synthesise it again",
+            args.file.display()
+        ),
         (None, Some(p), None) => Exported::Vertices(p.vertices.iter().map(|v| &v.controller).collect()),
         (None, Some(p), Some(k)) => match p.vertices.get(k) {
             Some(v) => Exported::Single(&v.controller),
@@ -236,7 +248,7 @@ fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<
         ),
     };
     let (text, ext) = match (format, &what) {
-        (Export::M, Exported::Single(r)) => (octave_script(&file.name, r), "m"),
+        (Export::M, Exported::Single(r)) => (octave_script(&file.name, args.vertex, r), "m"),
         (Export::M, Exported::Vertices(rs)) => (octave_vertices(&file.name, rs), "m"),
         (Export::Json, Exported::Single(r)) => {
             (serde_json::to_string_pretty(&realization_json(r))? + "\n", "json")
@@ -293,9 +305,10 @@ fn octave_matrices(r: &Realization) -> String {
     )
 }
 
-fn octave_script(name: &str, r: &Realization) -> String {
+fn octave_script(name: &str, vertex: Option<usize>, r: &Realization) -> String {
+    let which = vertex.map_or_else(String::new, |k| format!(", vertex {k}"));
     format!(
-        "% Controller {name}: u = K y, exported by ffsms toolchain {}.\n{}K = ss(A, B, C, D);\n",
+        "% Controller {name}{which}: u = K y, exported by ffsms toolchain {}.\n{}K = ss(A, B, C, D);\n",
         env!("CARGO_PKG_VERSION"),
         octave_matrices(r)
     )

@@ -694,4 +694,13 @@ fn polytopic_export_writes_every_vertex_or_the_one_asked_for() {
         stderr.contains("--vertex 2") && stderr.contains("0 to 1"),
         "{stderr}"
     );
+
+    // A design file has nothing to export.
+    let out = run(&["inspect", "poly.ron", "--export", "m"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && out.status.code() != Some(101),
+        "{stderr}"
+    );
+    assert!(stderr.contains("is a design file"), "{stderr}");
 }

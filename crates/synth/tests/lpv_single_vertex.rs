@@ -87,3 +87,45 @@ fn single_vertex_matches_riccati_gamma_opt_on_random_plants() {
     assert!(within == 40, "only {within} of 40 within 1e-4");
     eprintln!("worst relative difference {worst:.3e}");
 }
+
+/// The same comparison with nothing taken from the Riccati route: no performance scale
+/// (γ₀ = 1), no balancing from X∞, Y∞, no vertex bound.
+#[test]
+fn single_vertex_matches_riccati_gamma_opt_without_riccati_scaling_or_balancing() {
+    let options = LpvOptions {
+        vertex_lower_bound: false,
+        gamma_scale: Some(1.0),
+        balance_states: false,
+        ..Default::default()
+    };
+    for seed in 0..10u64 {
+        let (p, nmeas, ncon) = random_plant(seed);
+        let riccati = synthesize(
+            &p,
+            nmeas,
+            ncon,
+            &HinfOptions {
+                gamma_rel_tol: 1e-9,
+                ..Default::default()
+            },
+        )
+        .expect("Riccati synthesis");
+        let poly = PolytopicPlant {
+            vertices: vec![p],
+            nmeas,
+            ncon,
+        };
+        let lpv = synthesize_polytopic(&poly, &options).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let rel = lpv.certificate.gamma_lmi / riccati.gamma_opt - 1.0;
+        eprintln!(
+            "seed {seed}: Riccati {:.9e}, LMI {:.9e}, rel {rel:.2e}",
+            riccati.gamma_opt, lpv.certificate.gamma_lmi
+        );
+        assert!(
+            (-1e-6..1e-4).contains(&rel),
+            "seed {seed}: LMI {:.9e} vs Riccati {:.9e}",
+            lpv.certificate.gamma_lmi,
+            riccati.gamma_opt
+        );
+    }
+}

@@ -57,14 +57,25 @@ impl Gamma {
 /// The coordinates the LMIs are posed in: R = T_R R̃ T_Rᵀ and S = T_S S̃ T_Sᵀ, with R̃ and
 /// S̃ the SDP's variables. The R-side LMIs are then those of the plant in the state
 /// coordinates T_R⁻¹x, the S-side LMIs those in T_Sᵀx, and `[R I; I S] ⪰ 0` becomes
-/// `[R̃ M; Mᵀ S̃] ⪰ 0` with M = T_R⁻¹T_S⁻ᵀ (a congruence by diag(T_R⁻¹, T_S⁻¹)): an
-/// exact reformulation. With T_R, T_S the Cholesky factors of an earlier solution R₀, S₀,
-/// the SDP sees data of the size of that solution (R̃ ≈ S̃ ≈ I near it) instead of entries
-/// of 1e6 beside margins of 1e-6; see the narrowing of γ in the parent module).
+/// `[R̃ M; Mᵀ S̃] ⪰ 0` with M = T_R⁻¹T_S⁻ᵀ (a congruence by diag(T_R⁻¹, T_S⁻¹)): the same
+/// LMIs, exactly (the bounds R̃, S̃ ⪯ β I are not: they bound R and S relative to T_R, T_S).
+/// With T_R, T_S factors of an earlier solution R₀, S₀ (R₀ = T_R T_Rᵀ), the SDP sees data of
+/// the size of that solution (R̃ = S̃ = I at it) instead of entries of 1e6 beside margins
+/// of 1e-6; see the narrowing of γ in the parent module.
 #[derive(Debug, Clone)]
 pub struct Coordinates {
     /// (T_R, T_R⁻¹, T_S, T_S⁻¹); `None`: the identity.
     factors: Option<[Mat<f64>; 4]>,
+}
+
+/// A Cholesky factor L of a symmetric positive definite matrix (m = L Lᵀ) and its inverse,
+/// both finite; `None` otherwise.
+fn cholesky_with_inverse(m: &Mat<f64>) -> Option<(Mat<f64>, Mat<f64>)> {
+    let sym = lti::linalg::symmetric_part(m.as_ref());
+    let l = sym.as_ref().llt(Side::Lower).ok()?.L().to_owned();
+    let l_inv = lti::linalg::inverse("Cholesky factor", l.as_ref()).ok()?;
+    let finite = |m: &Mat<f64>| (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()));
+    (finite(&l) && finite(&l_inv)).then_some((l, l_inv))
 }
 
 impl Coordinates {
@@ -73,19 +84,19 @@ impl Coordinates {
         Self { factors: None }
     }
 
-    /// T_R, T_S the Cholesky factors of R₀, S₀; `None` unless both are positive definite.
-    pub fn around(r0: &Mat<f64>, s0: &Mat<f64>) -> Option<Self> {
-        let factor = |m: &Mat<f64>| -> Option<(Mat<f64>, Mat<f64>)> {
-            let sym = lti::linalg::symmetric_part(m.as_ref());
-            let l = sym.as_ref().llt(Side::Lower).ok()?.L().to_owned();
-            let l_inv = lti::linalg::inverse("Cholesky factor", l.as_ref()).ok()?;
-            let finite = |m: &Mat<f64>| (0..m.ncols()).all(|j| (0..m.nrows()).all(|i| m[(i, j)].is_finite()));
-            (finite(&l) && finite(&l_inv)).then_some((l, l_inv))
+    /// The coordinates in which the solution R̃, S̃ of these coordinates becomes the identity:
+    /// T_R ← T_R L_R and T_S ← T_S L_S with R̃ = L_R L_Rᵀ, S̃ = L_S L_Sᵀ (composed, so that R
+    /// and S, whose condition numbers reach 1e12, are never formed and factorised). `None`
+    /// unless R̃ and S̃ are positive definite.
+    pub fn recentred(&self, r_tilde: &Mat<f64>, s_tilde: &Mat<f64>) -> Option<Self> {
+        let (lr, lr_inv) = cholesky_with_inverse(r_tilde)?;
+        let (ls, ls_inv) = cholesky_with_inverse(s_tilde)?;
+        let factors = match &self.factors {
+            Some([tr, tr_inv, ts, ts_inv]) => [tr * &lr, &lr_inv * tr_inv, ts * &ls, &ls_inv * ts_inv],
+            None => [lr, lr_inv, ls, ls_inv],
         };
-        let (tr, tr_inv) = factor(r0)?;
-        let (ts, ts_inv) = factor(s0)?;
         Some(Self {
-            factors: Some([tr, tr_inv, ts, ts_inv]),
+            factors: Some(factors),
         })
     }
 

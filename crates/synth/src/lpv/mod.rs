@@ -16,9 +16,12 @@
 //!    LMI holds strictly; t > 0 is feasibility), then narrowed by bisection on centring tests
 //!    from the largest vertex Riccati γ_opt (or, with `vertex_lower_bound: false`, from a
 //!    level the tests call infeasible). Each test is posed in the coordinates of the last
-//!    feasible centre (R = T_R R̃ T_Rᵀ, S = T_S S̃ T_Sᵀ, an exact reformulation; see
+//!    feasible centre (R = T_R R̃ T_Rᵀ, S = T_S S̃ T_Sᵀ, the same LMIs exactly; see
 //!    [`lmi::Coordinates`]): near the optimum R and S grow to 1e6 in some directions, and in
-//!    the plant's coordinates the solver then calls feasible levels infeasible.
+//!    the plant's coordinates the solver then calls feasible levels infeasible. There R̃, S̃
+//!    are bounded relative to the last centre, not by β, so the narrowing decides the LMIs
+//!    with R and S free, as `hinfgs`'s γ_opt is defined; β serves the minimisation and
+//!    step 3.
 //! 3. **Centring**: at γ = γ_lmi (1 + backoff), maximise the margin t in the plant's
 //!    coordinates, so that the controllers are built from an interior point of moderate size.
 //! 4. **Vertex controllers** from R, S through the common closed-loop Lyapunov matrix X_cl
@@ -155,7 +158,8 @@ pub enum LpvError {
 #[serde(deny_unknown_fields, default)]
 pub struct LpvOptions {
     /// Relative tolerance of γ_lmi (default 1e-6): after the γ minimisation, bisection on
-    /// the centring test between the vertex bound and the minimised γ.
+    /// the centring test between the lower end (see `vertex_lower_bound`) and the confirmed
+    /// minimised γ.
     pub gamma_rel_tol: f64,
     /// Relative back-off of the delivered γ above the LMI optimum (default 0.02).
     pub gamma_backoff: f64,
@@ -177,7 +181,8 @@ pub struct LpvOptions {
     pub gamma_scale: Option<f64>,
     /// Balance the states before the LMI solve (see `balance`; default true).
     pub balance_states: bool,
-    /// Narrow γ from the largest vertex Riccati γ_opt, a proven lower bound (default true);
+    /// Narrow γ from the largest vertex Riccati γ_opt, a lower bound to the Riccati
+    /// bisection's tolerance of 1e-6 (default true);
     /// with false, from a level the LMI centring tests themselves call infeasible, so that
     /// γ_lmi comes from the LMIs alone (an independent route to compare with the Riccati
     /// γ_opt). Without any vertex γ_opt the LMI tests are used either way.
@@ -567,6 +572,7 @@ fn synthesize_in_coordinates(
         Some(lower) => solved.scalar(g).max(lower * (1.0 + options.gamma_rel_tol)),
         None => solved.scalar(g),
     };
+    let first_level = gamma_lmi_scaled;
     let mut confirm = 0;
     let confirmed = loop {
         let c = centre(&scaled_parts, gamma_lmi_scaled, &plain, options)?;
@@ -577,7 +583,8 @@ fn synthesize_in_coordinates(
         if confirm > 20 {
             return Err(LpvError::Numerical {
                 what: format!(
-                    "the γ the solver minimised ({:.6e}) could not be confirmed strictly feasible, nor 20 levels above it; tighten lpv.sdp.tolerance or raise lpv.sdp.max_iter",
+                    "γ = {:.6e} (the minimised γ {:.6e}, or just above the vertex bound) could not be confirmed strictly feasible, nor 20 levels above it; tighten lpv.sdp.tolerance or raise lpv.sdp.max_iter",
+                    first_level * gamma_scale,
                     solved.scalar(g) * gamma_scale
                 ),
             });
@@ -586,7 +593,7 @@ fn synthesize_in_coordinates(
     };
     // Narrowing from the vertex bound, or from a level the LMI tests call infeasible.
     progress("narrowing γ by centring tests");
-    let mut narrowing = Narrowing::new(&scaled_parts, &confirmed, options);
+    let mut narrowing = Narrowing::new(&scaled_parts, confirmed, gamma_scale, options);
     let (lower_scaled, upper_scaled) = match vertex_bound {
         Some(lower) => (lower, gamma_lmi_scaled),
         None => narrowing.lower_end(gamma_lmi_scaled)?,
@@ -653,8 +660,12 @@ const MARGIN_FLOOR: f64 = 1e-9;
 
 /// R, S at the centre of the feasible set at one level, and the margin t.
 struct Centred {
+    /// R in the plant's coordinates.
     r: Mat<f64>,
+    /// S in the plant's coordinates.
     s: Mat<f64>,
+    /// The centre in the coordinates it was found in.
+    recentred: Option<Coordinates>,
     margin: f64,
     report: SdpReport,
 }
@@ -704,10 +715,13 @@ fn centre(
         .take(problem.lmi_count() - 2)
         .map(|l| l.min_eigenvalue + stated)
         .fold(f64::INFINITY, f64::min);
-    let (r, s) = coordinates.original(solved.sym(vars.r), solved.sym(vars.s));
+    let (r_tilde, s_tilde) = (solved.sym(vars.r), solved.sym(vars.s));
+    let recentred = coordinates.recentred(&r_tilde, &s_tilde);
+    let (r, s) = coordinates.original(r_tilde, s_tilde);
     Ok(Centred {
         r,
         s,
+        recentred,
         margin: if solved.report.status.is_solved() {
             actual
         } else {
@@ -737,16 +751,24 @@ const LOWER_STEP: f64 = 1e-2;
 /// own.
 struct Narrowing<'a> {
     scaled_parts: &'a [Partition],
+    /// γ₀, for messages in the user's units.
+    gamma_scale: f64,
     options: &'a LpvOptions,
     around: Option<Coordinates>,
 }
 
 impl<'a> Narrowing<'a> {
-    fn new(scaled_parts: &'a [Partition], feasible: &Centred, options: &'a LpvOptions) -> Self {
+    fn new(
+        scaled_parts: &'a [Partition],
+        feasible: Centred,
+        gamma_scale: f64,
+        options: &'a LpvOptions,
+    ) -> Self {
         Self {
             scaled_parts,
+            gamma_scale,
             options,
-            around: Coordinates::around(&feasible.r, &feasible.s),
+            around: feasible.recentred,
         }
     }
 
@@ -763,8 +785,8 @@ impl<'a> Narrowing<'a> {
             test = centre(self.scaled_parts, gamma_scaled, &plain, self.options)?;
         }
         let feasible = test.margin > MARGIN_FLOOR;
-        if feasible {
-            self.around = Coordinates::around(&test.r, &test.s).or(self.around.take());
+        if feasible && test.recentred.is_some() {
+            self.around = test.recentred;
         }
         Ok(feasible)
     }
@@ -784,7 +806,9 @@ impl<'a> Narrowing<'a> {
         }
         Err(LpvError::Numerical {
             what: format!(
-                "the centring test calls every γ feasible down to {lo:.3e} (scaled), far below the minimised γ {upper:.6e}: the LMI problem is badly posed; set lpv.gamma_scale near the expected γ"
+                "the centring test calls every γ feasible down to {:.3e}, far below the confirmed γ {:.6e}: the LMI problem is badly posed; set lpv.gamma_scale near the expected γ",
+                hi * self.gamma_scale,
+                upper * self.gamma_scale
             ),
         })
     }
