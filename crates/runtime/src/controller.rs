@@ -51,15 +51,25 @@ impl Discretisation {
 
 /// `[A B; C D]` of a discrete realization, the matrix one `step` multiplies by.
 pub(crate) fn stack(system: &DiscreteStateSpace) -> DMatrix<f64> {
-    let (n, m, p) = (system.nstates(), system.ninputs(), system.noutputs());
+    stack_blocks(system.a(), system.b(), system.c(), system.d())
+}
+
+/// `[A B; C D]` as one nalgebra matrix.
+pub(crate) fn stack_blocks(
+    a: &lti::Matrix,
+    b: &lti::Matrix,
+    c: &lti::Matrix,
+    d: &lti::Matrix,
+) -> DMatrix<f64> {
+    let (n, m, p) = (a.nrows(), b.ncols(), c.nrows());
     DMatrix::from_fn(n + p, n + m, |i, j| {
-        let (block, r, c) = match (i < n, j < n) {
-            (true, true) => (system.a(), i, j),
-            (true, false) => (system.b(), i, j - n),
-            (false, true) => (system.c(), i - n, j),
-            (false, false) => (system.d(), i - n, j - n),
+        let (block, r, col) = match (i < n, j < n) {
+            (true, true) => (a, i, j),
+            (true, false) => (b, i, j - n),
+            (false, true) => (c, i - n, j),
+            (false, false) => (d, i - n, j - n),
         };
-        block[(r, c)]
+        block[(r, col)]
     })
 }
 

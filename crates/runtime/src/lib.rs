@@ -6,9 +6,9 @@
 //! * [`CartesianMbPdLaw`], [`CartesianMbPdHinfLaw`]: the same laws with the error in
 //!   end-effector coordinates, through the Cartesian form (2)–(3) and the generalized
 //!   Jacobian; their own `step` returns [`SingularJacobian`] near singularities.
-//! * [`LpvHinfLaw`]: the LPV/H∞ law (34)–(39), vertex H∞ controllers discretised by ZOH and
-//!   blended at every sample by the [`polytopic_coordinates`] (37)–(38) of the reduced
-//!   scheduling parameters θ that a [`SchedulingMap`] computes from ρ₁…ρ₈ of (48).
+//! * [`LpvHinfLaw`]: the LPV/H∞ law (34)–(39), vertex H∞ controllers blended at every sample
+//!   by the [`polytopic_coordinates`] (37)–(38) of the reduced scheduling parameters θ that a
+//!   [`SchedulingMap`] computes from ρ₁…ρ₈ of (48), the blend discretised by backward Euler.
 //!
 //! Each law implements [`ControlLaw`]: at every sample, [`ControlLaw::step`] turns the joint
 //! measurement and the reference into joint torques without allocating. Construction checks

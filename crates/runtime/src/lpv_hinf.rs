@@ -9,14 +9,19 @@
 //!
 //! **Discretisation.** The vertex controllers come from one common closed-loop Lyapunov
 //! matrix, so they share one state coordinate system; only then is blending their matrices
-//! meaningful. Each is discretised once, at construction, by zero-order hold
-//! ([`lti::discretize::zoh`]). The ZOH state is the continuous state at the samples,
-//! `x_c[k] = x_c(kT)`, for every vertex alike, so the discrete realizations can be blended as
-//! the continuous ones are. Tustin's would not: its discrete state `w = (I − A T/2) x_c −
-//! (T/2) B y` is a different coordinate system for every vertex (A, B), so the blend would add
-//! up differently defined states. Tustin also maps very stiff poles, which LMI-based vertex
-//! designs produce (e.g. −2·10⁷ rad/s), to z ≈ −1 at T = 1 ms (z = −0.9998, a barely damped
-//! sign alternation), where ZOH maps them to e^{−2·10⁴} ≈ 0.
+//! meaningful. The law blends the *continuous* matrices, `[A(ρ) B(ρ); C(ρ) D(ρ)] =
+//! Σ a_k [A_k B_k; C_k D_k]` (36), and discretises that blend at every sample by backward
+//! Euler: `(I − T A(ρ)) x_c[k+1] = x_c[k] + T B(ρ) e[k]`, `u_K[k] = C(ρ) x_c[k] + D(ρ) e[k]`
+//! (an n×n solve per step, n the controller order). Backward Euler is L-stable: the very stiff
+//! poles that LMI-based vertex designs produce (e.g. −3·10⁶ rad/s) go to
+//! z = 1/(1 − λT) ≈ 0 at T = 1 ms, as with ZOH, where Tustin would put them at z ≈ −1.
+//!
+//! Blending vertex controllers discretised once (ZOH, e^{A_k T}) does not work: the blend of
+//! the e^{A_k T} is not e^{A(ρ)T}, and with stiff modes and output gains of 10⁹ the
+//! difference decides stability. On the paper's LPV/H∞ design (`designs/lpv_hinf.ron`) the
+//! sampled loop of the blended plant with blended ZOH controllers is unstable at interior
+//! points (|z| up to 1.0014 at 20 random points), where ZOH or backward Euler of the blended
+//! controller gives |z| ≤ 0.99992.
 //!
 //! **Non-finite input.** As [`ControlLaw`] says, non-finite measurements give non-finite
 //! torques. If ρ cannot be computed at all (Ĥ(q) singular), `step` returns NaN torques, sets
@@ -24,10 +29,10 @@
 
 use ffsms::{QuasiLpv, ReducedModel};
 use lti::StateSpace;
-use lti::discretize::{DiscretizeError, zoh};
+use lti::discretize::DiscretizeError;
 use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
 
-use crate::controller::stack;
+use crate::controller::stack_blocks;
 use crate::nominal::JOINTS;
 use crate::{ControlLaw, JointMeasurement, JointReference, RuntimeError};
 
@@ -180,6 +185,47 @@ fn finite<'a>(what: &'static str, values: impl IntoIterator<Item = &'a f64>) -> 
     }
 }
 
+/// Solves `m x = b` in place by Gaussian elimination with partial pivoting: `m` is
+/// overwritten by its factors, `b` by x. Returns false (b then undefined) when a pivot is zero
+/// or the result is not finite. Does not allocate.
+fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
+    let n = m.nrows();
+    for col in 0..n {
+        let pivot = (col..n).fold(col, |best, r| {
+            if m[(r, col)].abs() > m[(best, col)].abs() {
+                r
+            } else {
+                best
+            }
+        });
+        let size = m[(pivot, col)].abs();
+        if size == 0.0 || size.is_nan() {
+            return false;
+        }
+        if pivot != col {
+            m.swap_rows(pivot, col);
+            b.swap_rows(pivot, col);
+        }
+        for r in col + 1..n {
+            let factor = m[(r, col)] / m[(col, col)];
+            if factor != 0.0 {
+                for c in col..n {
+                    m[(r, c)] -= factor * m[(col, c)];
+                }
+                b[r] -= factor * b[col];
+            }
+        }
+    }
+    for row in (0..n).rev() {
+        let mut sum = b[row];
+        for c in row + 1..n {
+            sum -= m[(row, c)] * b[c];
+        }
+        b[row] = sum / m[(row, row)];
+    }
+    b.iter().all(|v| v.is_finite())
+}
+
 /// `value` limited to `[lower, upper]`; NaN stays NaN, and nothing panics for an empty box.
 fn clamp(value: f64, lower: f64, upper: f64) -> f64 {
     if value < lower {
@@ -223,9 +269,9 @@ pub fn polytopic_coordinates(theta: &[f64], lower: &[f64], upper: &[f64], a: &mu
 /// The LPV/H∞ law (34)–(39).
 ///
 /// With x = [q; q̇], x_d = [q_d; q̇_d] and the error `y = e = x_d − x`, the vertex controllers
-/// K_k (discretised by ZOH, see the module documentation) are blended by the polytopic
-/// coordinates a_k of θ(ρ(x)) (36):
-/// `x_c[k+1] = Σ a_k (A_k x_c + B_k e)`, `u_K = Σ a_k (C_k x_c + D_k e)`, and the torque is
+/// K_k are blended by the polytopic coordinates a_k of θ(ρ(x)) (36) and the blend discretised
+/// by backward Euler (see the module documentation):
+/// `(I − T A(ρ)) x_c[k+1] = x_c[k] + T B(ρ) e`, `u_K = C(ρ) x_c + D(ρ) e`, and the torque is
 ///
 /// `τ = Ĥ(q) (q̈_d − A_low(ρ) x_d + u_K)` (39),
 ///
@@ -243,12 +289,20 @@ pub struct LpvHinfLaw {
     lpv: QuasiLpv,
     map: SchedulingMap,
     order: usize,
-    /// One `[A_k B_k; C_k D_k]` per vertex, (n + N) × (n + 2N).
+    /// The control period T (s).
+    dt: f64,
+    /// One continuous `[A_k B_k; C_k D_k]` per vertex, (n + N) × (n + 2N).
     stacked: Vec<DMatrix<f64>>,
+    /// `[A(ρ) B(ρ); C(ρ) D(ρ)] = Σ a_k [A_k B_k; C_k D_k]`.
+    blended: DMatrix<f64>,
     /// `[x_c; e]`.
     state_input: DVector<f64>,
-    /// `Σ a_k [A_k B_k; C_k D_k] [x_c; e]` = `[x_c[k+1]; u_K]`.
-    blended: DVector<f64>,
+    /// `I − T A(ρ)`, factorised in place.
+    implicit: DMatrix<f64>,
+    /// `x_c + T B(ρ) e`, then x_c[k+1].
+    next_state: DVector<f64>,
+    /// u_K.
+    output: DVector<f64>,
     theta: Vec<f64>,
     weights: Vec<f64>,
 }
@@ -257,11 +311,11 @@ impl LpvHinfLaw {
     /// The law with the nominal reduced `model` at angular momentum `h_cm` (N m s), the
     /// scheduling `map`, and its 2^m continuous vertex controllers `vertices` (inputs
     /// e = x_d − x, outputs u_K; vertex k at the corner Π_k of [`polytopic_coordinates`]),
-    /// discretised by ZOH at the control period `dt` (s).
+    /// run at the control period `dt` (s).
     ///
     /// Fails if `h_cm` is not finite, `dt` is not positive and finite, the number of vertices
     /// is not 2^m, a vertex does not have 2N inputs and N outputs or not the order of vertex 0
-    /// (0 is allowed: static gains), or a discretised entry is not finite.
+    /// (0 is allowed: static gains), or an entry is not finite.
     pub fn new(
         model: ReducedModel,
         h_cm: f64,
@@ -306,18 +360,22 @@ impl LpvHinfLaw {
                 });
             }
         }
-        let stacked = vertices
+        let stacked: Vec<DMatrix<f64>> = vertices
             .iter()
-            .map(|k| Ok(stack(&zoh(k, dt)?)))
-            .collect::<Result<Vec<_>, RuntimeError>>()?;
-        finite("discretised vertex controller entry", stacked.iter().flatten())?;
+            .map(|k| stack_blocks(k.a(), k.b(), k.c(), k.d()))
+            .collect();
+        finite("vertex controller entry", stacked.iter().flatten())?;
         Ok(Self {
             model,
             lpv: QuasiLpv::new(model, h_cm),
             order,
+            dt,
             stacked,
+            blended: DMatrix::zeros(order + JOINTS, order + INPUTS),
             state_input: DVector::zeros(order + INPUTS),
-            blended: DVector::zeros(order + JOINTS),
+            implicit: DMatrix::zeros(order, order),
+            next_state: DVector::zeros(order),
+            output: DVector::zeros(JOINTS),
             theta: vec![0.0; m],
             weights: vec![0.0; expected],
             map,
@@ -360,18 +418,35 @@ impl ControlLaw for LpvHinfLaw {
         }
         polytopic_coordinates(&self.theta, &self.map.lower, &self.map.upper, &mut self.weights);
 
-        let n = self.order;
+        let (n, dt) = (self.order, self.dt);
         self.state_input.rows_mut(n, INPUTS).copy_from(&(x_d - x));
         self.blended.fill(0.0);
         for (vertex, &a) in self.stacked.iter().zip(&self.weights) {
             if a != 0.0 {
-                self.blended.gemv(a, vertex, &self.state_input, 1.0);
+                self.blended.zip_apply(vertex, |b, v| *b += a * v);
             }
         }
-        self.state_input
-            .rows_mut(0, n)
-            .copy_from(&self.blended.rows(0, n));
-        let u_k = Vector2::new(self.blended[n], self.blended[n + 1]);
+        // u_K = C(ρ) x_c + D(ρ) e from the current state.
+        self.output
+            .gemv(1.0, &self.blended.rows(n, JOINTS), &self.state_input, 0.0);
+        let u_k = Vector2::new(self.output[0], self.output[1]);
+        // Backward Euler: (I − T A(ρ)) x_c[k+1] = x_c[k] + T B(ρ) e[k].
+        self.next_state.copy_from(&self.state_input.rows(0, n));
+        self.next_state.gemv(
+            dt,
+            &self.blended.view((0, n), (n, INPUTS)),
+            &self.state_input.rows(n, INPUTS),
+            1.0,
+        );
+        self.implicit.copy_from(&self.blended.view((0, 0), (n, n)));
+        self.implicit.scale_mut(-dt);
+        for i in 0..n {
+            self.implicit[(i, i)] += 1.0;
+        }
+        if !solve_in_place(&mut self.implicit, &mut self.next_state) {
+            return self.fail();
+        }
+        self.state_input.rows_mut(0, n).copy_from(&self.next_state);
 
         let a_low = Matrix2x4::new(rho[0], rho[1], rho[2], rho[3], rho[4], rho[5], rho[6], rho[7]);
         self.model.reduced_inertia(&measurement.q) * (reference.qdd - a_low * x_d + u_k)

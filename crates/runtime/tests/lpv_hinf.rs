@@ -9,8 +9,8 @@ use nalgebra::{Matrix2x4, Vector2, Vector4};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use runtime::{
-    ControlLaw, DiscreteController, Discretisation, JointMeasurement, JointReference, LpvHinfLaw,
-    RuntimeError, SchedulingMap, polytopic_coordinates,
+    ControlLaw, JointMeasurement, JointReference, LpvHinfLaw, RuntimeError, SchedulingMap,
+    polytopic_coordinates,
 };
 
 const H_CM: f64 = 25.0;
@@ -331,14 +331,46 @@ fn third_order() -> StateSpace {
     .unwrap()
 }
 
+/// Backward Euler of one continuous controller, written out with nalgebra's LU (a second
+/// route to the law's in-place elimination).
+struct BackwardEuler {
+    lhs_inverse: nalgebra::DMatrix<f64>,
+    b: nalgebra::DMatrix<f64>,
+    c: nalgebra::DMatrix<f64>,
+    d: nalgebra::DMatrix<f64>,
+    x: nalgebra::DVector<f64>,
+}
+
+impl BackwardEuler {
+    fn new(k: &StateSpace) -> Self {
+        let na = |m: &Matrix| nalgebra::DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)]);
+        let n = k.nstates();
+        let lhs = nalgebra::DMatrix::identity(n, n) - na(k.a()) * DT;
+        Self {
+            lhs_inverse: lhs.lu().try_inverse().unwrap(),
+            b: na(k.b()),
+            c: na(k.c()),
+            d: na(k.d()),
+            x: nalgebra::DVector::zeros(n),
+        }
+    }
+
+    fn step(&mut self, e: &Vector4<f64>) -> Vector2<f64> {
+        let e = nalgebra::DVector::from_column_slice(e.as_slice());
+        let u = &self.c * &self.x + &self.d * &e;
+        self.x = &self.lhs_inverse * (&self.x + &self.b * &e * DT);
+        Vector2::new(u[0], u[1])
+    }
+}
+
 #[test]
-fn identical_vertices_blend_to_the_single_discrete_controller() {
+fn identical_vertices_blend_to_the_single_backward_euler_controller() {
     let centre = rho(&measurement(-0.26));
     let k = third_order();
     let zero = static_gain([[0.0; 4]; 2]);
     let mut law = LpvHinfLaw::new(model(), H_CM, map_around(&centre, 2), &vec![k.clone(); 4], DT).unwrap();
     let mut feedforward = LpvHinfLaw::new(model(), H_CM, map_around(&centre, 2), &vec![zero; 4], DT).unwrap();
-    let mut single = DiscreteController::new(&k, DT, Discretisation::Zoh).unwrap();
+    let mut single = BackwardEuler::new(&k);
     let (mut interior, mut clamped) = (0, 0);
     for step in 0..2000 {
         // q₁ sweeps ±0.06 rad: θ crosses the box and leaves it.
@@ -496,24 +528,12 @@ fn construction_rejects_bad_data() {
             Err(RuntimeError::NonFinite { what: "h_cm", .. })
         ));
     }
-    // e^{1e6 · 1 s} overflows: the matrix exponential of ZOH reports it.
-    let explosive = StateSpace::from_rows(
-        &[vec![1e6]],
-        &[vec![1.0, 0.0, 0.0, 0.0]],
-        &[vec![1.0], vec![0.0]],
-        &[vec![0.0; 4], vec![0.0; 4]],
-    )
-    .unwrap();
-    assert!(matches!(
-        build(1, &[explosive.clone(), explosive], H_CM, 1.0),
-        Err(RuntimeError::Discretisation(DiscretizeError::Lti(_)))
-    ));
 }
 
 #[test]
 fn a_stiff_vertex_pole_is_discretised_to_a_decaying_mode() {
-    // u_K = 2e7 / (s + 2e7) e₁: ZOH at 1 ms gives the pole e^{−2e4} = 0, so for constant e
-    // the output is exactly e₁ from the second sample on (Tustin would give z ≈ −1).
+    // u_K = 2e7 / (s + 2e7) e₁: backward Euler at 1 ms gives the pole r = 1/(1 + 2e4), so for
+    // constant e = 0.01 the output is 0.01 (1 − r^k) (Tustin would give z ≈ −1).
     let stiff = StateSpace::from_rows(
         &[vec![-2e7]],
         &[vec![1.0, 0.0, 0.0, 0.0]],
@@ -541,8 +561,58 @@ fn a_stiff_vertex_pole_is_discretised_to_a_decaying_mode() {
     let u_k: Vec<Vector2<f64>> = (0..5)
         .map(|_| h_inv * (law.step(&m, &r) - feedforward.step(&m, &r)))
         .collect();
-    assert!(u_k[0].norm() < 1e-15, "{}", u_k[0]);
-    for u in &u_k[1..] {
-        assert!((u - Vector2::new(0.01, 0.0)).norm() < 1e-12, "{u}");
+    let r = 1.0 / (1.0 + 2e7 * DT);
+    for (k, u) in u_k.iter().enumerate() {
+        let expected = Vector2::new(0.01 * (1.0 - r.powi(k as i32)), 0.0);
+        assert!((u - expected).norm() <= 1e-14, "step {k}: {u} vs {expected}");
+    }
+}
+
+/// A second, different third-order controller with stiff and slow poles.
+fn other_third_order() -> StateSpace {
+    StateSpace::from_rows(
+        &[vec![-3e6, 0.0, 1e3], vec![0.0, -0.5, 2.0], vec![0.0, -2.0, -0.5]],
+        &[
+            vec![3e6, 0.0, 0.0, 0.0],
+            vec![0.0, 1.0, 0.0, 0.5],
+            vec![0.2, 0.0, 1.0, 0.0],
+        ],
+        &[vec![1e3, 0.0, 1.0], vec![0.0, 2.0, -1.0]],
+        &[vec![0.1, 0.0, 0.0, 0.2], vec![0.0, -0.4, 0.1, 0.0]],
+    )
+    .unwrap()
+}
+
+#[test]
+fn at_a_frozen_interior_point_the_law_discretises_the_blended_controller() {
+    // At the midpoint of two different vertices the law must act as backward Euler of
+    // K = (K₀ + K₁)/2, not as the average of separately discretised K₀ and K₁.
+    let m = measurement(-0.26);
+    let map = || map_around(&rho(&m), 1);
+    let (k0, k1) = (third_order(), other_third_order());
+    let half =
+        |a: &Matrix, b: &Matrix| Matrix::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + b[(i, j)]));
+    let blended = StateSpace::new(
+        half(k0.a(), k1.a()),
+        half(k0.b(), k1.b()),
+        half(k0.c(), k1.c()),
+        half(k0.d(), k1.d()),
+    )
+    .unwrap();
+    let zero = static_gain([[0.0; 4]; 2]);
+    let mut law = LpvHinfLaw::new(model(), H_CM, map(), &[k0, k1], DT).unwrap();
+    let mut feedforward = LpvHinfLaw::new(model(), H_CM, map(), &[zero.clone(), zero], DT).unwrap();
+    let mut expected_law = BackwardEuler::new(&blended);
+    let h_inv = model().reduced_inertia(&m.q).try_inverse().unwrap();
+    for step in 0..500 {
+        let r = reference(step);
+        let u_k = h_inv * (law.step(&m, &r) - feedforward.step(&m, &r));
+        assert_eq!(law.vertex_weights(), [0.5, 0.5]);
+        let (e, e_dot) = r.error(&m);
+        let expected = expected_law.step(&Vector4::new(e[0], e[1], e_dot[0], e_dot[1]));
+        assert!(
+            (u_k - expected).norm() <= 1e-9 * expected.norm().max(1.0),
+            "step {step}: {u_k} vs {expected}"
+        );
     }
 }
