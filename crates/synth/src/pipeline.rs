@@ -25,6 +25,10 @@ pub fn synthesize_design_reporting(
     design: &Design,
     progress: crate::lpv::Progress<'_>,
 ) -> Result<ControllerFile, SynthError> {
+    // Sequential from the first step (the PSM's SVD too): faer's parallel kernels round
+    // differently with the thread count, and the LMI solutions of the paper's LPV design
+    // amplify rounding, so the same design file would give other controllers elsewhere.
+    lti::linalg::use_sequential_linear_algebra();
     let start = Instant::now();
     let controller = match &design.file.plant {
         PlantSpec::StateSpace(g) => {
