@@ -295,7 +295,11 @@ fn lpv_text(study: &Study) -> String {
              {:.3e}; θ box from the data with a {} margin: 2^{} = {} vertices.\n- {} LMIs (2^(m+1) + 1) solved \
              ({:?}, {} iterations); γ = {:.6e} (LMI optimum {:.6e}; largest vertex Riccati γ_opt {:.6e}).\n\
              - Weights: those of `{}` (the repository's `designs/lpv_hinf.ron` has (49): W_u = 1e-7 I2, \
-             W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4).\n",
+             W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4).\n\
+             - On board, the vertex controllers are blended in continuous time (36) and the blend is \
+             discretised by backward Euler at every sample. Blending separately discretised vertex \
+             controllers instead makes the sampled loop of this design unstable at interior points of \
+             the box (their stiff modes and output gains of 1e9 do not commute with discretisation).\n",
             o.controller.name,
             psm.samples,
             psm.scaling,

@@ -1,0 +1,47 @@
+//! The paper's scenario as written (60 s, ±20 % parameters, panel, slosh, noisy sensors,
+//! 1 kHz): the ranking of the three controllers by trajectory error that the paper reports
+//! in Table IV (MB-PD/H∞ best, LPV/H∞ next, MB-PD far behind), and the LPV/H∞ law on the
+//! exact model tracking but for what sampling costs.
+//!
+//! The ideal run is the regression test of the on-board LPV/H∞ discretisation: with the vertex
+//! controllers discretised separately and then blended, the sampled loop of this design is
+//! unstable at interior points of the θ box and its ideal error was 4e-2 to 1.6 rad RMS.
+
+use std::path::{Path, PathBuf};
+
+use sim::metrics::Metrics;
+use sim::run::{RunOptions, Setup};
+use sim::scenario::Scenario;
+use synth::design::Design;
+
+fn designs() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../designs")
+}
+
+#[test]
+fn errors_rank_as_in_the_paper_and_ideal_lpv_tracks() {
+    let setup = Setup::new(Scenario::load(&designs().join("scenario.ron")).unwrap()).unwrap();
+    let file = |name: &str| {
+        let design = Design::load(&designs().join(format!("{name}.ron"))).unwrap();
+        synth::pipeline::synthesize_design(&design).unwrap()
+    };
+    let rms = |name: &str, file: &synth::controller_file::ControllerFile, ideal: bool| {
+        let options = RunOptions {
+            ideal,
+            ..RunOptions::default()
+        };
+        Metrics::of(&setup.run(name, file, &options).unwrap()).rms_error_rad
+    };
+    let lpv_file = file("lpv_hinf");
+    let mbpd = rms("mbpd", &file("mbpd"), false);
+    let mbpd_hinf = rms("mbpd_hinf", &file("mbpd_hinf"), false);
+    let lpv = rms("lpv_hinf", &lpv_file, false);
+    eprintln!("RMS error (rad): MB-PD {mbpd:.3e}, MB-PD/H∞ {mbpd_hinf:.3e}, LPV/H∞ {lpv:.3e}");
+    assert!(
+        mbpd_hinf < lpv && 10.0 * lpv < mbpd,
+        "{mbpd:.3e} {mbpd_hinf:.3e} {lpv:.3e}"
+    );
+    let ideal = rms("lpv_hinf", &lpv_file, true);
+    eprintln!("LPV/H∞ on the exact model: {ideal:.3e} rad RMS");
+    assert!(ideal < 1e-5, "{ideal:.3e}");
+}
