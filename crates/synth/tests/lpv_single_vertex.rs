@@ -6,7 +6,7 @@ use lti::StateSpace;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use synth::hinf::{HinfOptions, synthesize};
-use synth::lpv::{LpvOptions, PolytopicPlant, synthesize_polytopic};
+use synth::lpv::{LpvOptions, PolytopicDesign, PolytopicPlant, synthesize_polytopic};
 
 /// A random well-scaled plant: n states with entries of order 1, stable or mildly unstable,
 /// D11 = 0, D12 = [0; I], D21 = [0 I], D22 = 0 (the `hinfgs` form).
@@ -36,39 +36,46 @@ fn random_plant(seed: u64) -> (StateSpace, usize, usize) {
     (StateSpace::from_rows(&a, &b, &c, &d).unwrap(), nmeas, ncon)
 }
 
+/// The Riccati γ_opt of random plant `seed` (bisection to 1e-9) and its single-vertex
+/// polytopic design with `options`.
+fn riccati_and_lmi(seed: u64, options: &LpvOptions) -> (StateSpace, f64, PolytopicDesign) {
+    let (p, nmeas, ncon) = random_plant(seed);
+    let riccati = synthesize(
+        &p,
+        nmeas,
+        ncon,
+        &HinfOptions {
+            gamma_rel_tol: 1e-9,
+            ..Default::default()
+        },
+    )
+    .expect("Riccati synthesis")
+    .gamma_opt;
+    let poly = PolytopicPlant {
+        vertices: vec![p.clone()],
+        nmeas,
+        ncon,
+    };
+    let lpv = synthesize_polytopic(&poly, options)
+        .unwrap_or_else(|e| panic!("seed {seed}: Riccati {riccati:.6e}: {e}"));
+    (p, riccati, lpv)
+}
+
 #[test]
 fn single_vertex_matches_riccati_gamma_opt_on_random_plants() {
     let mut worst: f64 = 0.0;
     let mut within = 0;
+    // γ from the LMI tests alone, not narrowed from the Riccati bound.
+    let options = LpvOptions {
+        vertex_lower_bound: false,
+        ..Default::default()
+    };
     for seed in 0..40u64 {
-        let (p, nmeas, ncon) = random_plant(seed);
-        let riccati = synthesize(
-            &p,
-            nmeas,
-            ncon,
-            &HinfOptions {
-                gamma_rel_tol: 1e-9,
-                ..Default::default()
-            },
-        )
-        .expect("Riccati synthesis");
-        let poly = PolytopicPlant {
-            vertices: vec![p.clone()],
-            nmeas,
-            ncon,
-        };
-        // γ from the LMI tests alone, not narrowed from the Riccati bound.
-        let options = LpvOptions {
-            vertex_lower_bound: false,
-            ..Default::default()
-        };
-        let lpv = synthesize_polytopic(&poly, &options)
-            .unwrap_or_else(|e| panic!("seed {seed}: Riccati {:.6e}: {e}", riccati.gamma_opt));
-        let rel = (lpv.certificate.gamma_lmi / riccati.gamma_opt - 1.0).abs();
+        let (p, riccati, lpv) = riccati_and_lmi(seed, &options);
+        let rel = (lpv.certificate.gamma_lmi / riccati - 1.0).abs();
         eprintln!(
-            "seed {seed}: n = {}, Riccati {:.9e}, LMI {:.9e}, rel {rel:.2e}, cert norm/γ {:.6}",
+            "seed {seed}: n = {}, Riccati {riccati:.9e}, LMI {:.9e}, rel {rel:.2e}, cert norm/γ {:.6}",
             p.nstates(),
-            riccati.gamma_opt,
             lpv.certificate.gamma_lmi,
             lpv.certificate.vertices[0].norm_over_gamma
         );
@@ -78,7 +85,7 @@ fn single_vertex_matches_riccati_gamma_opt_on_random_plants() {
             "seed {seed}: {v:?}"
         );
         assert!(
-            lpv.certificate.gamma_lmi >= riccati.gamma_opt * (1.0 - 1e-6),
+            lpv.certificate.gamma_lmi >= riccati * (1.0 - 1e-6),
             "seed {seed}: LMI below the Riccati optimum"
         );
         worst = worst.max(rel);
@@ -99,33 +106,16 @@ fn single_vertex_matches_riccati_gamma_opt_without_riccati_scaling_or_balancing(
         ..Default::default()
     };
     for seed in 0..10u64 {
-        let (p, nmeas, ncon) = random_plant(seed);
-        let riccati = synthesize(
-            &p,
-            nmeas,
-            ncon,
-            &HinfOptions {
-                gamma_rel_tol: 1e-9,
-                ..Default::default()
-            },
-        )
-        .expect("Riccati synthesis");
-        let poly = PolytopicPlant {
-            vertices: vec![p],
-            nmeas,
-            ncon,
-        };
-        let lpv = synthesize_polytopic(&poly, &options).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
-        let rel = lpv.certificate.gamma_lmi / riccati.gamma_opt - 1.0;
+        let (_, riccati, lpv) = riccati_and_lmi(seed, &options);
+        let rel = lpv.certificate.gamma_lmi / riccati - 1.0;
         eprintln!(
-            "seed {seed}: Riccati {:.9e}, LMI {:.9e}, rel {rel:.2e}",
-            riccati.gamma_opt, lpv.certificate.gamma_lmi
+            "seed {seed}: Riccati {riccati:.9e}, LMI {:.9e}, rel {rel:.2e}",
+            lpv.certificate.gamma_lmi
         );
         assert!(
             (-1e-6..1e-4).contains(&rel),
-            "seed {seed}: LMI {:.9e} vs Riccati {:.9e}",
-            lpv.certificate.gamma_lmi,
-            riccati.gamma_opt
+            "seed {seed}: LMI {:.9e} vs Riccati {riccati:.9e}",
+            lpv.certificate.gamma_lmi
         );
     }
 }
