@@ -21,11 +21,20 @@
 //! difference decides stability. On the paper's LPV/H∞ design (`designs/lpv_hinf.ron`) the
 //! sampled loop of the blended plant with blended ZOH controllers is unstable at interior
 //! points (|z| up to 1.0014 at 20 random points), where ZOH or backward Euler of the blended
-//! controller gives |z| ≤ 0.99992.
+//! controller gives |z| ≤ 0.99992; the ideal run of `tests/tests/paper_scenario_ranking.rs`
+//! is the regression test (4e-2 to 1.6 rad RMS before, 2.5e-7 rad after).
+//!
+//! Strictly, this is the ZOH recursion with e^{AT} replaced by (I − TA)⁻¹ and its input
+//! matrix by T(I − TA)⁻¹B (implicit Euler with the input held over the sample), not the
+//! substitution s = (z − 1)/(Tz), which would add a factor z. Stable poles map inside the
+//! unit circle; so do unstable ones with |1 − λT| > 1 (λ = +3000 s⁻¹ gives z = −0.5): an
+//! unstable vertex controller pole far beyond 1/T is not reproduced.
 //!
 //! **Non-finite input.** As [`ControlLaw`] says, non-finite measurements give non-finite
-//! torques. If ρ cannot be computed at all (Ĥ(q) singular), `step` returns NaN torques, sets
-//! θ and the weights to NaN and leaves the controller state as it was.
+//! torques. Whenever a step cannot be completed — ρ cannot be computed (Ĥ(q) singular), or,
+//! for a dynamic controller, the error or the blended matrices are not finite or
+//! I − T A(ρ) is singular — `step` returns NaN torques, sets θ and the weights to NaN and
+//! leaves the controller state as it was, so the next finite step continues from it.
 
 use ffsms::{QuasiLpv, ReducedModel};
 use lti::StateSpace;
@@ -185,9 +194,9 @@ fn finite<'a>(what: &'static str, values: impl IntoIterator<Item = &'a f64>) -> 
     }
 }
 
-/// Solves `m x = b` in place by Gaussian elimination with partial pivoting: `m` is
-/// overwritten by its factors, `b` by x. Returns false (b then undefined) when a pivot is zero
-/// or the result is not finite. Does not allocate.
+/// Solves `m x = b` in place by Gaussian elimination with partial pivoting: the upper
+/// triangle of `m` is overwritten by U, `b` by x. Returns false (b then undefined) when a
+/// pivot is zero or not finite, or the result is not finite. Does not allocate.
 fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
     let n = m.nrows();
     for col in 0..n {
@@ -199,7 +208,7 @@ fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
             }
         });
         let size = m[(pivot, col)].abs();
-        if size == 0.0 || size.is_nan() {
+        if size == 0.0 || !size.is_finite() {
             return false;
         }
         if pivot != col {
@@ -281,8 +290,9 @@ pub fn polytopic_coordinates(theta: &[f64], lower: &[f64], upper: &[f64], a: &mu
 /// `ė = A(ρ(x)) e − B u_K` with B = [0; I] (29), the plant the vertex controllers are
 /// designed for.
 ///
-/// If ρ cannot be computed (Ĥ(q) singular, which takes an absurd q), the torques, θ and the
-/// weights are NaN and the controller state is not advanced.
+/// If a step cannot be completed (ρ not computable, a non-finite error, I − T A(ρ)
+/// singular; see the module documentation), the torques, θ and the weights are NaN and the
+/// controller state is not advanced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LpvHinfLaw {
     model: ReducedModel,

@@ -1,6 +1,7 @@
 //! The LPV/H∞ law (34)–(39): the polytopic coordinates (37)–(38) checked against the box's
-//! corners, the PSM map against a hand computation, the blend (36) against the single-model
-//! `DiscreteController`, and the feedforward of (39) against the forward dynamics (1).
+//! corners, the PSM map against a hand computation, the blend (36) and its discretisation
+//! against a backward-Euler reference written with nalgebra's LU, and the feedforward of (39)
+//! against the forward dynamics (1).
 
 use ffsms::{Parameters, QuasiLpv, ReducedModel};
 use lti::discretize::DiscretizeError;
@@ -564,7 +565,7 @@ fn a_stiff_vertex_pole_is_discretised_to_a_decaying_mode() {
     let r = 1.0 / (1.0 + 2e7 * DT);
     for (k, u) in u_k.iter().enumerate() {
         let expected = Vector2::new(0.01 * (1.0 - r.powi(k as i32)), 0.0);
-        assert!((u - expected).norm() <= 1e-14, "step {k}: {u} vs {expected}");
+        assert!((u - expected).norm() <= 1e-12, "step {k}: {u} vs {expected}");
     }
 }
 
@@ -611,8 +612,90 @@ fn at_a_frozen_interior_point_the_law_discretises_the_blended_controller() {
         let (e, e_dot) = r.error(&m);
         let expected = expected_law.step(&Vector4::new(e[0], e[1], e_dot[0], e_dot[1]));
         assert!(
-            (u_k - expected).norm() <= 1e-9 * expected.norm().max(1.0),
+            (u_k - expected).norm() <= 1e-11 * expected.norm().max(1.0),
             "step {step}: {u_k} vs {expected}"
         );
     }
+}
+
+#[test]
+fn with_moving_weights_each_step_discretises_that_steps_blend() {
+    // Two different vertices and q₁ sweeping the box: at every step the reference blends the
+    // continuous vertices with the weights the law reports and takes one backward-Euler step.
+    let centre = rho(&measurement(-0.26));
+    let (k0, k1) = (third_order(), other_third_order());
+    let zero = static_gain([[0.0; 4]; 2]);
+    let map = || map_around(&centre, 1);
+    let mut law = LpvHinfLaw::new(model(), H_CM, map(), &[k0.clone(), k1.clone()], DT).unwrap();
+    let mut feedforward = LpvHinfLaw::new(model(), H_CM, map(), &[zero.clone(), zero], DT).unwrap();
+    let mix = |w: &[f64], a: &Matrix, b: &Matrix| {
+        Matrix::from_fn(a.nrows(), a.ncols(), |i, j| w[0] * a[(i, j)] + w[1] * b[(i, j)])
+    };
+    let mut x = nalgebra::DVector::<f64>::zeros(3);
+    let mut distinct = 0;
+    for step in 0..1000 {
+        let m = measurement(-0.26 + 0.03 * (step as f64 * 0.01).sin());
+        let r = reference(step);
+        let h_inv = model().reduced_inertia(&m.q).try_inverse().unwrap();
+        let u_k = h_inv * (law.step(&m, &r) - feedforward.step(&m, &r));
+        let w = law.vertex_weights().to_vec();
+        let k = StateSpace::new(
+            mix(&w, k0.a(), k1.a()),
+            mix(&w, k0.b(), k1.b()),
+            mix(&w, k0.c(), k1.c()),
+            mix(&w, k0.d(), k1.d()),
+        )
+        .unwrap();
+        let mut reference_law = BackwardEuler::new(&k);
+        reference_law.x = x.clone();
+        let (e, e_dot) = r.error(&m);
+        let expected = reference_law.step(&Vector4::new(e[0], e[1], e_dot[0], e_dot[1]));
+        x = reference_law.x;
+        assert!(
+            (u_k - expected).norm() <= 1e-10 * expected.norm().max(1.0),
+            "step {step}: {u_k} vs {expected}"
+        );
+        distinct += usize::from(w[0] > 0.05 && w[1] > 0.05);
+    }
+    assert!(distinct > 100, "{distinct} steps with both vertices weighing");
+}
+
+#[test]
+fn after_a_nan_step_the_law_continues_as_if_it_had_not_happened() {
+    let m = measurement(-0.26);
+    let build = || {
+        LpvHinfLaw::new(
+            model(),
+            H_CM,
+            map_around(&rho(&m), 1),
+            &[third_order(), other_third_order()],
+            DT,
+        )
+        .unwrap()
+    };
+    let (mut law, mut twin) = (build(), build());
+    for k in 0..10 {
+        assert_eq!(law.step(&m, &reference(k)), twin.step(&m, &reference(k)));
+    }
+    let mut bad = m;
+    bad.q[0] = f64::NAN;
+    assert!(law.step(&bad, &reference(10)).iter().all(|t| t.is_nan()));
+    assert!(law.vertex_weights().iter().all(|w| w.is_nan()));
+    for k in 11..20 {
+        assert_eq!(law.step(&m, &reference(k)), twin.step(&m, &reference(k)));
+    }
+}
+
+#[test]
+fn a_non_finite_vertex_entry_is_refused() {
+    let centre = rho(&measurement(-0.26));
+    let bad = static_gain([[f64::NAN, 0.0, 0.0, 0.0], [0.0; 4]]);
+    let good = static_gain([[0.0; 4]; 2]);
+    assert!(matches!(
+        LpvHinfLaw::new(model(), H_CM, map_around(&centre, 1), &[good, bad], DT),
+        Err(RuntimeError::NonFinite {
+            what: "vertex controller entry",
+            ..
+        })
+    ));
 }

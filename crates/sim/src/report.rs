@@ -298,8 +298,9 @@ fn lpv_text(study: &Study) -> String {
              W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4).\n\
              - On board, the vertex controllers are blended in continuous time (36) and the blend is \
              discretised by backward Euler at every sample. Blending separately discretised vertex \
-             controllers instead makes the sampled loop of this design unstable at interior points of \
-             the box (their stiff modes and output gains of 1e9 do not commute with discretisation).\n",
+             controllers instead made the sampled loop of the repository's `designs/lpv_hinf.ron` \
+             unstable at interior points of the box (stiff modes and output gains of 1e9 do not commute \
+             with discretisation).\n",
             o.controller.name,
             psm.samples,
             psm.scaling,

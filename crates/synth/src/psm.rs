@@ -195,6 +195,8 @@ impl Psm {
     /// The reduction of `samples` (N samples of ρ, each with the same l components; the
     /// columns of the data matrix) with `options`: steps 2–4 and the box of step 6.
     pub fn fit<S: AsRef<[f64]>>(samples: &[S], options: &PsmOptions) -> Result<Self, PsmError> {
+        // Sequential: faer's parallel SVD rounds differently with the thread count.
+        lti::linalg::use_sequential_linear_algebra();
         if !(options.margin >= 0.0) || !options.margin.is_finite() {
             return Err(PsmError::Option {
                 option: "margin",
