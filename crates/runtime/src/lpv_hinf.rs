@@ -433,7 +433,9 @@ impl ControlLaw for LpvHinfLaw {
         self.blended.fill(0.0);
         for (vertex, &a) in self.stacked.iter().zip(&self.weights) {
             if a != 0.0 {
-                self.blended.zip_apply(vertex, |b, v| *b += a * v);
+                for (b, v) in self.blended.as_mut_slice().iter_mut().zip(vertex.as_slice()) {
+                    *b += a * v;
+                }
             }
         }
         // u_K = C(ρ) x_c + D(ρ) e from the current state.
