@@ -611,15 +611,21 @@ fn polytope_errors_name_the_vertex_and_matrix() {
     );
 }
 
+/// The polytope synthesised in `dir` as `poly_example.controller.ron` (from
+/// `poly.ron`), and its `inspect --json`.
+fn synthesised_polytope(dir: &Path) -> Value {
+    std::fs::write(dir.join("poly.ron"), POLYTOPE).unwrap();
+    let out = run(&["synth", "poly.ron", "--out", "."], dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = run(&["inspect", "poly_example.controller.ron", "--json"], dir);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 #[test]
 fn polytope_example_synthesises_and_inspects_with_vertices() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("poly.ron"), POLYTOPE).unwrap();
-    let out = run(&["synth", "poly.ron", "--out", "."], dir.path());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let out = run(&["inspect", "poly_example.controller.ron", "--json"], dir.path());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = synthesised_polytope(dir.path());
     assert_eq!(v["kind"], "polytopic_hinf");
     let vertices = v["vertices"].as_array().unwrap();
     assert_eq!(vertices.len(), 2);
@@ -643,12 +649,8 @@ fn polytope_example_synthesises_and_inspects_with_vertices() {
 #[test]
 fn polytopic_export_writes_every_vertex_or_the_one_asked_for() {
     let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("poly.ron"), POLYTOPE).unwrap();
-    let out = run(&["synth", "poly.ron", "--out", "."], dir.path());
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v = synthesised_polytope(dir.path());
     let file = "poly_example.controller.ron";
-    let out = run(&["inspect", file, "--json"], dir.path());
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
 
     // All vertices, as JSON and as an Octave script with K{1}, K{2}.
     let out = run(&["inspect", file, "--export", "json"], dir.path());
