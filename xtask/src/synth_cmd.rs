@@ -79,12 +79,31 @@ fn print_mbpd(m: &MbPdController) {
 
 fn print_hinf(h: &HinfController) {
     let c = &h.certificate;
-    println!("gamma_opt    {:.9e}", h.gamma_opt);
+    if c.gamma_opt_is_zero {
+        println!(
+            "gamma_opt    0 to working precision: the floor {:.4e} is feasible",
+            h.gamma_opt
+        );
+    } else {
+        println!("gamma_opt    {:.9e}", h.gamma_opt);
+    }
+    println!(
+        "bracket      [{:.6e}, {:.6e}]  lower end: {}",
+        c.gamma_lower, h.gamma_opt, c.gamma_lower_reason
+    );
+    if let Some(n) = h.h2_norm {
+        println!("h2 bound     {n:.6e}  (closed-loop H∞ norm of the H2 controller)");
+    }
     println!(
         "gamma        {:.9e}  (delivered, {:+.2e} relative)",
         h.gamma,
         h.gamma / h.gamma_opt - 1.0
     );
+    if c.route == synth::hinf::ControllerRoute::H2 {
+        println!(
+            "controller   the H2 controller: no central controller passed its certificate (see --trace)"
+        );
+    }
     println!("iterations   {}", h.iterations);
     println!(
         "certificate  closed-loop abscissa {:.4e}, ‖P⋆K‖∞ = {:.9e} ≤ γ (ratio {:.6}), bounded-real lemma at γ(1+1e-6) holds, order {}",
@@ -140,17 +159,31 @@ fn print_polytopic(p: &PolytopicController) {
 
 fn print_trace(h: &HinfController) {
     println!(
-        "{:>4}  {:>17}  {:>8}  {:>14}  note",
-        "step", "gamma", "feasible", "ρ(XY)/γ²"
+        "{:>4}  {:>17}  {:>10}  {:>12}  {:>25}  why",
+        "step", "gamma", "verdict", "ρ(XY)/γ²", "bracket after"
     );
     for (i, t) in h.trace.iter().enumerate() {
+        let verdict = if t.feasible {
+            "feasible"
+        } else if t.undecided {
+            "undecided"
+        } else {
+            "infeasible"
+        };
+        let why = match (&t.note, t.feasible) {
+            (Some(n), _) => n.clone(),
+            (None, true) => "X∞ ≥ 0, Y∞ ≥ 0 stabilising, ρ(XY) < γ²".to_string(),
+            (None, false) => String::new(),
+        };
         println!(
-            "{:>4}  {:>17.10e}  {:>8}  {:>14}  {}",
+            "{:>4}  {:>17.10e}  {:>10}  {:>12}  [{:.4e}, {:.4e}]  {}",
             i + 1,
             t.gamma,
-            if t.feasible { "yes" } else { "no" },
-            t.coupling.map_or_else(|| "-".to_string(), |c| format!("{c:.9}")),
-            t.note.as_deref().unwrap_or("")
+            verdict,
+            t.coupling.map_or_else(|| "-".to_string(), |c| format!("{c:.6}")),
+            t.bracket.0,
+            t.bracket.1,
+            why
         );
     }
 }

@@ -35,6 +35,8 @@ pub struct ControllerFile {
 }
 
 /// What kind of controller the file holds.
+// One value per controller file: the size of the largest variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum ControllerKind {
     /// An H∞ controller `u = K y` for a generalized plant.
@@ -218,6 +220,14 @@ pub struct GammaTrace {
     pub gamma: f64,
     /// Whether the Riccati test passed.
     pub feasible: bool,
+    /// The Riccati equations could not be solved to accuracy: the level moved neither end
+    /// of the bracket.
+    #[serde(default)]
+    pub undecided: bool,
+    /// The bracket `(lower, upper)` on γ_opt after this level (`upper` infinite before a
+    /// feasible level).
+    #[serde(default)]
+    pub bracket: (f64, f64),
     /// `ρ(X∞Y∞)/γ²` when both Riccati equations were solved.
     pub coupling: Option<f64>,
     /// Why it failed, or why the controller designed there was rejected.
@@ -234,6 +244,10 @@ pub struct HinfController {
     pub gamma_opt: f64,
     /// Number of γ levels tested.
     pub iterations: usize,
+    /// Closed-loop H∞ norm of the H2 controller: the certified upper bound the search
+    /// started from.
+    #[serde(default)]
+    pub h2_norm: Option<f64>,
     /// Every γ tested, in order: what the test found there.
     pub trace: Vec<GammaTrace>,
     /// The controller `u = K y`.

@@ -10,7 +10,7 @@ use crate::controller_file::{
 };
 use crate::design::{Design, PlantSpec};
 use crate::error::SynthError;
-use crate::hinf::synthesize;
+use crate::hinf::{Verdict, synthesize};
 use crate::lpv::{PolytopicPlant, synthesize_polytopic_reporting};
 use crate::physical::PlantDescription;
 
@@ -140,12 +140,15 @@ fn hinf_part(
         gamma: d.gamma,
         gamma_opt: d.gamma_opt,
         iterations: d.steps.len(),
+        h2_norm: d.h2_norm,
         trace: d
             .steps
             .iter()
             .map(|s| GammaTrace {
                 gamma: s.gamma,
-                feasible: s.infeasible.is_none(),
+                feasible: s.verdict == Verdict::Feasible,
+                undecided: s.verdict == Verdict::Undecided,
+                bracket: s.bracket,
                 coupling: s.coupling,
                 note: s
                     .infeasible

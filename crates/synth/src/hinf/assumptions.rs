@@ -61,7 +61,7 @@ pub fn check_a3_a4(p: &Partition) -> Result<(), HinfError> {
         return Err(HinfError::Assumption {
             assumption: "A3",
             detail: format!(
-                "[A − jωI, B2; C1, D12] loses column rank at ω = {:.6e} rad/s: the plant from u to z has an invariant zero at λ = {} on the imaginary axis (often an integrator or undamped mode that the performance output does not weigh)",
+                "[A − jωI, B2; C1, D12] loses column rank at ω = {:.3e} rad/s: the plant from u to z has an invariant zero at λ = {} on the imaginary axis (often an integrator or undamped mode that the performance output does not weigh)",
                 lambda.im,
                 show(lambda)
             ),
@@ -74,7 +74,7 @@ pub fn check_a3_a4(p: &Partition) -> Result<(), HinfError> {
         return Err(HinfError::Assumption {
             assumption: "A4",
             detail: format!(
-                "[A − jωI, B1; C2, D21] loses row rank at ω = {:.6e} rad/s: the plant from w to y has an invariant zero at λ = {} on the imaginary axis (often a mode that no disturbance excites or an undamped sensor channel)",
+                "[A − jωI, B1; C2, D21] loses row rank at ω = {:.3e} rad/s: the plant from w to y has an invariant zero at λ = {} on the imaginary axis (often a mode that no disturbance excites or an undamped sensor channel)",
                 lambda.im,
                 show(lambda)
             ),
@@ -136,7 +136,7 @@ fn hautus_deficient(a: MatRef<'_, f64>, bc: MatRef<'_, f64>, lambda: c64, observ
 }
 
 fn show(l: c64) -> String {
-    format!("{:.6e} {:+.6e}j", l.re, l.im)
+    format!("{:.3e} {:+.3e}j", l.re, l.im)
 }
 
 fn numerical(e: lti::LtiError) -> HinfError {

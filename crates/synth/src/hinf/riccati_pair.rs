@@ -71,7 +71,7 @@ pub enum Infeasible {
 impl std::fmt::Display for Infeasible {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::BelowD11Bound { bound } => write!(f, "γ is not above the D11 bound {bound:.6e}"),
+            Self::BelowD11Bound { bound } => write!(f, "γ is not above the D11 bound {bound:.3e}"),
             Self::XRiccati(e) => write!(f, "X∞ Riccati: {e}"),
             Self::YRiccati(e) => write!(f, "Y∞ Riccati: {e}"),
             Self::XIndefinite { min_eig } => {
@@ -80,7 +80,26 @@ impl std::fmt::Display for Infeasible {
             Self::YIndefinite { min_eig } => {
                 write!(f, "Y∞ is not positive semidefinite (min eig {min_eig:.3e})")
             }
-            Self::Coupling { ratio } => write!(f, "coupling condition fails: ρ(X∞Y∞)/γ² = {ratio:.6}"),
+            Self::Coupling { ratio } => write!(
+                f,
+                "coupling condition fails: ρ(X∞Y∞)/γ² = {}",
+                super::error::show_ratio(*ratio)
+            ),
+        }
+    }
+}
+
+impl Infeasible {
+    /// Whether the level is undecided rather than infeasible: a Riccati equation could not
+    /// be solved to accuracy (residual, basis condition or convergence), which says nothing
+    /// about the level itself. Eigenvalues on the imaginary axis, indefinite solutions, the
+    /// coupling condition and the D11 bound are verdicts.
+    pub fn is_numerical(&self) -> bool {
+        match self {
+            Self::XRiccati(e) | Self::YRiccati(e) => {
+                !matches!(e, CareFailure::ImaginaryAxisEigenvalue { .. })
+            }
+            _ => false,
         }
     }
 }
@@ -165,7 +184,7 @@ fn sym(m: Matrix) -> Matrix {
 
 /// The smallest eigenvalue of a symmetric matrix, or `Err(it)` when it is negative beyond
 /// [`PSD_TOL`] relative to the largest magnitude (or the eigenvalues cannot be computed).
-fn min_eig_checked(m: MatRef<'_, f64>) -> Result<f64, f64> {
+pub(crate) fn min_eig_checked(m: MatRef<'_, f64>) -> Result<f64, f64> {
     let eig = symmetric_eigenvalues(m).map_err(|_| f64::NAN)?;
     let Some(&min) = eig.first() else { return Ok(0.0) };
     let largest = eig.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -177,7 +196,7 @@ fn min_eig_checked(m: MatRef<'_, f64>) -> Result<f64, f64> {
 }
 
 /// `ρ(M)`; for `M = X Y` with `X, Y ≥ 0` the eigenvalues are real and non-negative.
-fn spectral_radius(m: MatRef<'_, f64>) -> f64 {
+pub(crate) fn spectral_radius(m: MatRef<'_, f64>) -> f64 {
     lti::linalg::eigenvalues(m)
         .map(|e| e.iter().map(|l| l.norm()).fold(0.0, f64::max))
         .unwrap_or(f64::INFINITY)
