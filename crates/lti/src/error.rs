@@ -47,6 +47,13 @@ pub enum LtiError {
         /// Largest real part of the poles.
         abscissa: f64,
     },
+    /// Two adjacent diagonal blocks of a real Schur form could not be swapped backward
+    /// stably (their eigenvalues are too close to be separated in double precision).
+    #[error("swapping the diagonal blocks of a real Schur form at row {row} was rejected as unstable")]
+    SchurSwapRejected {
+        /// First row of the upper of the two blocks.
+        row: usize,
+    },
     /// A dense linear algebra routine failed to converge.
     #[error("{routine} did not converge")]
     NoConvergence {

@@ -5,6 +5,8 @@ use faer::{Mat, MatRef, c64};
 
 use crate::{LtiError, Matrix};
 
+pub mod schur;
+
 /// Runs faer sequentially: the matrices of this toolchain are small (tens of rows), where
 /// dispatching to the rayon pool costs more than it gains. Called by the entry points of
 /// synthesis and norm computation; harmless to call repeatedly.
