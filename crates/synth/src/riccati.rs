@@ -7,18 +7,22 @@
 //! Aᵀ X + X A + X R X + Q = 0,    A + R X stable.
 //! ```
 //!
-//! The stable invariant subspace is found with the matrix sign function (Newton iteration
-//! with determinant scaling, Roberts 1971 / Byers 1987), after a symplectic diagonal
-//! scaling `diag(D, D⁻¹)` that balances `A` and gives the quadratic and constant terms equal
-//! norms (weighted plants put them decades apart). `X` is then the least-squares solution of
-//! `[S₁₂; S₂₂ + I] X = −[S₁₁ + I; S₂₁]` for `S = sign(H)`. The result is checked, not
+//! The stable invariant subspace is found from the real Schur form of the Hamiltonian
+//! ([`lti::linalg::schur`]), after a symplectic diagonal scaling `diag(D, D⁻¹)` that balances
+//! `A` and gives the quadratic and constant terms equal norms (weighted plants put them
+//! decades apart): the eigenvalues with `Re λ < 0` are reordered to the leading block, whose
+//! Schur vectors `[U₁₁; U₂₁]` span that subspace, and `X = U₂₁ U₁₁⁻¹`. When the residual is
+//! above rounding level, one Newton (Kleinman) step refines `X`: it solves the Lyapunov
+//! equation `(A + RX)ᵀ Δ + Δ (A + RX) + Res(X) = 0` on the real Schur form of `A + RX`, and
+//! the refined `X + Δ` is kept only if its residual is smaller. The result is checked, not
 //! assumed: the relative residual, the closed-loop matrix `A + R X` (it must be stable), and,
 //! when something fails, the Hamiltonian's eigenvalues, to say why `H ∉ dom(Ric)`.
 
-use faer::MatRef;
-use faer::linalg::solvers::{DenseSolveCore, SolveLstsqCore};
-use lti::Matrix;
-use lti::linalg::{balancing_scale, eigenvalues, eye, hcat, norm_fro, symmetric_part, vcat};
+use faer::linalg::solvers::Solve;
+use faer::{MatRef, c64};
+use lti::linalg::schur::{lyapunov, real_schur, reorder};
+use lti::linalg::{balancing_scale, eigenvalues, eye, hcat, norm_fro, singular_values, symmetric_part, vcat};
+use lti::{LtiError, Matrix};
 
 /// A stabilising Riccati solution with the numbers that qualify it.
 #[derive(Debug, Clone)]
@@ -27,9 +31,9 @@ pub struct CareSolution {
     pub x: Matrix,
     /// Relative residual `‖AᵀX + XA + XRX + Q‖_F / (‖Q‖_F + 2‖A‖_F‖X‖_F + ‖R‖_F‖X‖²_F)`.
     pub residual: f64,
-    /// Condition estimate of the basis `[S₁₂; S₂₂ + I]` of the least-squares step: the ratio
-    /// of the largest to the smallest diagonal entry of its QR factor `R` (a lower bound of
-    /// the 2-norm condition number, at no extra cost).
+    /// 2-norm condition number `σ_max/σ_min` of `U₁₁`, the top block of the orthonormal
+    /// basis `[U₁₁; U₂₁]` of the stable subspace (of the scaled Hamiltonian) that `X = U₂₁ U₁₁⁻¹`
+    /// inverts.
     pub basis_condition: f64,
     /// Condition estimate `(‖Q‖_F + ‖R‖_F ‖X‖²_F) / (‖X‖_F sep)`, with `sep` estimated by
     /// `2 min |Re λ(A + RX)|` (an upper bound of `sep(A_clᵀ, −A_cl)`, so this is optimistic
@@ -37,8 +41,8 @@ pub struct CareSolution {
     pub condition: f64,
     /// Spectral abscissa of the closed-loop matrix `A + R X` (negative).
     pub closed_loop_abscissa: f64,
-    /// Newton steps of the sign iteration.
-    pub sign_iterations: usize,
+    /// Whether the Newton refinement step was taken and kept (it lowered the residual).
+    pub refined: bool,
 }
 
 /// Why a Hamiltonian has no stabilising Riccati solution in double precision.
@@ -64,14 +68,9 @@ pub enum CareFailure {
         /// Condition number of the basis.
         condition: f64,
     },
-    /// The sign iteration did not converge.
-    #[error(
-        "matrix sign iteration did not converge in {iterations} steps (eigenvalues close to the imaginary axis)"
-    )]
-    NoConvergence {
-        /// Steps taken.
-        iterations: usize,
-    },
+    /// The real Schur form of the Hamiltonian could not be computed or reordered.
+    #[error("real Schur form of the Hamiltonian: {0}")]
+    Schur(LtiError),
     /// The computed `X` does not make `A + R X` stable or leaves a large residual.
     #[error(
         "the computed solution is not stabilising (abscissa of A + RX = {abscissa:.3e}) or inaccurate (relative residual {residual:.1e})"
@@ -84,8 +83,14 @@ pub enum CareFailure {
     },
 }
 
-const MAX_SIGN_ITERATIONS: usize = 60;
+/// Relative residual above which the solution is refused.
 const RESIDUAL_LIMIT: f64 = 1e-8;
+/// Relative residual above which one Newton step is tried: below it the residual is at
+/// rounding level and a step cannot improve it.
+const REFINE_ABOVE: f64 = 1e-12;
+/// Condition number of `U₁₁` above which the stable subspace is not taken for a graph
+/// `[I; X]`: `X` would lose all accuracy (`κ ε ≳ 1e-2`).
+const BASIS_LIMIT: f64 = 1e14;
 /// Relative distance `|Re λ|/|λ|` of a closed-loop eigenvalue of `A + RX` from the imaginary
 /// axis below which the split of the Hamiltonian's spectrum is not trusted. Where γ_opt is set
 /// by Hamiltonian eigenvalues reaching the axis, they leave it like `√(γ − γ_opt)`, so this
@@ -102,7 +107,7 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
             basis_condition: 1.0,
             condition: 0.0,
             closed_loop_abscissa: f64::NEG_INFINITY,
-            sign_iterations: 0,
+            refined: false,
         });
     }
     // Diagonal balancing of A, times the scalar that gives R̃ and Q̃ equal norms.
@@ -122,33 +127,36 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
         hcat(&[(-&q_s).as_ref(), (-a_s.transpose()).as_ref()]).as_ref(),
     ]);
     let diagnose = |fallback: CareFailure| imaginary_axis_diagnosis(ham.as_ref()).unwrap_or(fallback);
-    let (sign, iterations) = matrix_sign(ham.as_ref()).ok_or_else(|| {
-        diagnose(CareFailure::NoConvergence {
-            iterations: MAX_SIGN_ITERATIONS,
-        })
-    })?;
-
-    let s11 = sign.as_ref().submatrix(0, 0, n, n);
-    let s12 = sign.as_ref().submatrix(0, n, n, n);
-    let s21 = sign.as_ref().submatrix(n, 0, n, n);
-    let s22 = sign.as_ref().submatrix(n, n, n, n);
-    let lhs = vcat(&[s12, (s22 + eye(n)).as_ref()]);
-    let rhs = -vcat(&[(s11 + eye(n)).as_ref(), s21]);
-    let qr = lhs.as_ref().qr();
-    let r_diag: Vec<f64> = (0..n).map(|i| qr.R()[(i, i)].abs()).collect();
-    let basis_condition =
-        r_diag.iter().fold(0.0f64, |a, &v| a.max(v)) / r_diag.iter().fold(f64::INFINITY, |a, &v| a.min(v));
-    if !(basis_condition < 1e14) {
+    let mut schur = real_schur(ham.as_ref()).map_err(|e| diagnose(CareFailure::Schur(e)))?;
+    let spectrum = schur.eigenvalues();
+    if spectrum.iter().filter(|l| l.re < 0.0).count() != n {
+        return Err(nearest_to_axis(&spectrum, norm_fro(ham.as_ref())));
+    }
+    reorder(&mut schur, |l| l.re < 0.0).map_err(|e| diagnose(CareFailure::Schur(e)))?;
+    let u11 = schur.q.as_ref().submatrix(0, 0, n, n);
+    let u21 = schur.q.as_ref().submatrix(n, 0, n, n);
+    let sv = singular_values(u11).map_err(|e| diagnose(CareFailure::Schur(e)))?;
+    let basis_condition = sv[0] / sv[n - 1];
+    if !(basis_condition < BASIS_LIMIT) {
         return Err(diagnose(CareFailure::IllConditionedBasis {
             condition: basis_condition,
         }));
     }
-    let mut sol = rhs;
-    qr.solve_lstsq_in_place_with_conj(faer::Conj::No, sol.as_mut());
-    let x_s = symmetric_part(sol.as_ref().subrows(0, n));
-    let x = Matrix::from_fn(n, n, |i, j| x_s[(i, j)] / (d[i] * d[j]));
-
-    let residual = relative_residual(a, r, q, x.as_ref());
+    // X U₁₁ = U₂₁ with X symmetric: U₁₁ᵀ X = U₂₁ᵀ.
+    let x_s = symmetric_part(u11.transpose().partial_piv_lu().solve(u21.transpose()).as_ref());
+    let unscale = |x_s: &Matrix| Matrix::from_fn(n, n, |i, j| x_s[(i, j)] / (d[i] * d[j]));
+    let mut x = unscale(&x_s);
+    let mut residual = relative_residual(a, r, q, x.as_ref());
+    let mut refined = false;
+    if !(residual <= REFINE_ABOVE)
+        && let Some(x_s) = newton_step(a_s.as_ref(), r_s.as_ref(), q_s.as_ref(), x_s.as_ref())
+    {
+        let x_new = unscale(&x_s);
+        let res_new = relative_residual(a, r, q, x_new.as_ref());
+        if res_new < residual {
+            (x, residual, refined) = (x_new, res_new, true);
+        }
+    }
     let a_cl = a + r * &x;
     let cl = eigenvalues(a_cl.as_ref()).map_err(|_| CareFailure::NotStabilising {
         abscissa: f64::NAN,
@@ -189,7 +197,7 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
         basis_condition,
         condition,
         closed_loop_abscissa,
-        sign_iterations: iterations,
+        refined,
     })
 }
 
@@ -210,57 +218,36 @@ pub fn relative_residual(
     }
 }
 
-/// Scaled Newton iteration for `sign(H)`; `None` when it does not converge.
-///
-/// It stops when the relative change falls below `1e-13 √m`, or when the change is already
-/// small (below 1e-6) and has stopped shrinking quadratically: then rounding, amplified by
-/// the conditioning of the sign function, is what is left, and the Riccati residual and the
-/// closed-loop check downstream judge the result.
-fn matrix_sign(h: MatRef<'_, f64>) -> Option<(Matrix, usize)> {
-    let m = h.nrows();
-    let mut z = h.to_owned();
-    let mut previous = f64::INFINITY;
-    for it in 1..=MAX_SIGN_ITERATIONS {
-        let lu = z.as_ref().partial_piv_lu();
-        let log_det: f64 = (0..m).map(|i| lu.U()[(i, i)].abs().ln()).sum();
-        if !log_det.is_finite() {
-            return None;
-        }
-        let inv = lu.inverse();
-        // Determinant scaling while far from convergence; plain Newton near the end.
-        let c = if previous > 1e-2 {
-            (-log_det / m as f64).exp()
-        } else {
-            1.0
-        };
-        let (mut diff2, mut size2) = (0.0, 0.0);
-        for j in 0..m {
-            let (zj, ij) = (z.col_as_slice_mut(j), inv.col_as_slice(j));
-            for (zv, &iv) in zj.iter_mut().zip(ij) {
-                let next = 0.5 * (c * *zv + iv / c);
-                diff2 += (next - *zv) * (next - *zv);
-                size2 += next * next;
-                *zv = next;
-            }
-        }
-        let size = size2.sqrt();
-        let change = diff2.sqrt() / size;
-        if !size.is_finite() {
-            return None;
-        }
-        if change <= 1e-13 * (m as f64).sqrt() || (change <= 1e-6 && change > 0.5 * previous) {
-            return Some((z, it));
-        }
-        if it >= 24 && change > 1e-2 && change > 0.9 * previous {
-            // Scaled Newton reaches the quadratic phase in about log₂(1/δ) steps for
-            // eigenvalues at relative distance δ from the axis; still wandering (not shrinking)
-            // after 24 means eigenvalues on (or within 1e-7 of) the imaginary axis. Steady
-            // shrinking is the slow phase of very small eigenvalues: let it run.
-            return None;
-        }
-        previous = change;
+/// One Newton (Kleinman) step from `X`: solves `(A + RX)ᵀ Δ + Δ (A + RX) + Res(X) = 0` and
+/// returns `X + Δ` (symmetrised); `None` when the Schur form of `A + RX` fails.
+fn newton_step(
+    a: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: MatRef<'_, f64>,
+) -> Option<Matrix> {
+    let a_cl = a + r * x;
+    let res = a.transpose() * x + x * a + x * r * x + q;
+    let schur = real_schur(a_cl.as_ref()).ok()?;
+    let delta = lyapunov(&schur, symmetric_part(res.as_ref()).as_ref()).ok()?;
+    Some(symmetric_part((x + delta).as_ref()))
+}
+
+/// Why a Hamiltonian whose spectrum `eig` does not split `n`/`n` across the imaginary axis
+/// is not in `dom(Ric)`: its eigenvalue nearest the axis (relative to `max(|λ|, ‖H‖ ε)`).
+fn nearest_to_axis(eig: &[c64], h_norm: f64) -> CareFailure {
+    let floor = h_norm * f64::EPSILON;
+    let relative = |l: &c64| l.re.abs() / l.norm().max(floor);
+    let nearest = eig
+        .iter()
+        .min_by(|x, y| relative(x).total_cmp(&relative(y)))
+        .copied()
+        .unwrap_or(c64::new(0.0, 0.0));
+    CareFailure::ImaginaryAxisEigenvalue {
+        re: nearest.re,
+        im: nearest.im,
+        relative: relative(&nearest),
     }
-    None
 }
 
 /// The eigenvalue of `H` nearest the imaginary axis, when it is near enough to explain a

@@ -259,3 +259,132 @@ fn bounded_real_brackets_a_known_norm() {
     assert!(bounded_real(&g, 3.0 * (1.0 - 1e-6)).is_err());
     assert!(bounded_real(&g, 2.5).is_err());
 }
+
+/// Checks a CARE solution by definitions computed here: the relative residual (as
+/// [`synth::riccati::relative_residual`] defines it, from a residual formed here) and the
+/// stability of `A + RX` from faer's eigenvalues.
+fn assert_stabilising(a: &Matrix, r: &Matrix, q: &Matrix, x: &Matrix, what: &str) {
+    let fro = |m: &Matrix| m.norm_l2();
+    let res = fro(&residual(a, r, q, x));
+    let scale = fro(q) + 2.0 * fro(a) * fro(x) + fro(r) * fro(x) * fro(x);
+    assert!(
+        res <= 1e-12 * scale,
+        "{what}: relative residual {:.3e}",
+        res / scale
+    );
+    let acl = a + r * x;
+    let eig = acl.eigenvalues().unwrap();
+    assert!(
+        eig.iter().all(|l| l.re < 0.0),
+        "{what}: A + RX has eigenvalues {eig:?}"
+    );
+    assert!(
+        max_abs(&(x - x.transpose())) <= 1e-13 * max_abs(x),
+        "{what}: X not symmetric"
+    );
+}
+
+fn diag(v: &[f64]) -> Matrix {
+    Matrix::from_fn(v.len(), v.len(), |i, j| if i == j { v[i] } else { 0.0 })
+}
+
+#[test]
+fn decoupled_care_over_eleven_decades_is_n_scalar_cares() {
+    // Diagonal A, R, Q: X is diagonal and each entry is the scalar stabilising root.
+    let a = [-2e-7, -1e-5, -0.12, -1e3, 3e-6, 40.0];
+    let r = [-1.0, -1e-4, -2.0, -1e2, -1e-6, -3e-3];
+    let q = [1e-6, 1.0, 0.5, 1e4, 1e-8, 2.0];
+    let sol = care(diag(&a).as_ref(), diag(&r).as_ref(), diag(&q).as_ref()).unwrap();
+    for i in 0..a.len() {
+        let want = scalar_stabilising(a[i], r[i], q[i]);
+        let got = sol.x[(i, i)];
+        assert!(
+            (got - want).abs() <= 1e-10 * want.abs(),
+            "X[{i}{i}] = {got:.17e}, expected {want:.17e}"
+        );
+        for j in 0..a.len() {
+            if j != i {
+                assert!(
+                    sol.x[(i, j)].abs() <= 1e-12 * (sol.x[(i, i)] * sol.x[(j, j)]).abs().sqrt(),
+                    "X[{i}{j}] = {:e} in a decoupled problem",
+                    sol.x[(i, j)]
+                );
+            }
+        }
+    }
+    assert_stabilising(&diag(&a), &diag(&r), &diag(&q), &sol.x, "decoupled");
+    assert!(sol.residual <= 1e-12, "reported residual {:e}", sol.residual);
+}
+
+/// Deterministic pseudo-random entries in [−1, 1] (a fixed linear congruential sequence).
+fn entries(seed: u64, rows: usize, cols: usize) -> Matrix {
+    let mut s = seed;
+    Matrix::from_fn(rows, cols, |_, _| {
+        s = s
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (s >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    })
+}
+
+#[test]
+fn coupled_care_with_poles_from_2e_minus_7_to_1e3() {
+    let a = diag(&[-2e-7, -1e-5, -0.12, -1e3]);
+    for seed in 1..=5 {
+        let b = entries(seed, 4, 2);
+        let c = entries(100 + seed, 2, 4);
+        // LQR type (R = −BBᵀ) and H∞ type (R = γ⁻²B₁B₁ᵀ − B₂B₂ᵀ with a large γ).
+        let lqr = -(&b * b.transpose());
+        let b1 = entries(200 + seed, 4, 1);
+        let hinf = &b1 * b1.transpose() * 1e-6 + &lqr;
+        let q = c.transpose() * &c;
+        for (r, kind) in [(lqr, "LQR"), (hinf, "H∞")] {
+            let what = format!("{kind} seed {seed}");
+            let sol = care(a.as_ref(), r.as_ref(), q.as_ref()).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert_stabilising(&a, &r, &q, &sol.x, &what);
+        }
+    }
+}
+
+#[test]
+fn three_state_plant_with_poles_2e_minus_7_1e_minus_5_and_0_12() {
+    // Companion-free realisation: a chain of first-order lags with the three poles.
+    let a = mat(&[&[-2e-7, 1.0, 0.0], &[0.0, -1e-5, 1.0], &[0.0, 0.0, -0.12]]);
+    let b2 = mat(&[&[0.0], &[0.0], &[1.0]]);
+    let b1 = mat(&[&[1e-3], &[0.0], &[0.5]]);
+    let c1 = mat(&[&[1.0, 0.0, 0.0], &[0.0, 0.0, 1e-2]]);
+    let q = c1.transpose() * &c1;
+    for gamma in [1e6, 1e3, 30.0] {
+        let r = &b1 * b1.transpose() * (1.0 / (gamma * gamma)) - &b2 * b2.transpose();
+        let sol = care(a.as_ref(), r.as_ref(), q.as_ref()).unwrap_or_else(|e| panic!("γ = {gamma}: {e}"));
+        assert_stabilising(&a, &r, &q, &sol.x, &format!("3 states, γ = {gamma}"));
+    }
+}
+
+#[test]
+fn hamiltonian_eigenvalues_from_1e_minus_8_to_1e8() {
+    // A = V diag(λ) Vᵀ with |λ| log-spaced over 16 decades and an orthogonal V; weak coupling
+    // R, Q keeps the Hamiltonian's eigenvalues near ±λ.
+    let n = 9;
+    let lam: Vec<f64> = (0..n).map(|i| -(10f64.powi(-8 + 2 * i as i32))).collect();
+    let v = entries(7, n, n).qr().compute_Q();
+    let a = &v * diag(&lam) * v.transpose();
+    let b = entries(8, n, 2);
+    let c = entries(9, 3, n);
+    let r = -(&b * b.transpose()) * 1e-3;
+    let q = c.transpose() * &c * 1e-3;
+    let sol = care(a.as_ref(), r.as_ref(), q.as_ref()).unwrap();
+    assert_stabilising(&a, &r, &q, &sol.x, "eigenvalues 1e-8..1e8");
+    // Diagonal version: n scalar CAREs.
+    let rd: Vec<f64> = (0..n).map(|i| -1e-3 * (1.0 + i as f64)).collect();
+    let qd: Vec<f64> = (0..n).map(|i| 1e-3 * (2.0 + i as f64)).collect();
+    let sol = care(diag(&lam).as_ref(), diag(&rd).as_ref(), diag(&qd).as_ref()).unwrap();
+    for i in 0..n {
+        let want = scalar_stabilising(lam[i], rd[i], qd[i]);
+        assert!(
+            (sol.x[(i, i)] - want).abs() <= 1e-10 * want.abs(),
+            "X[{i}{i}] = {:e}, expected {want:e}",
+            sol.x[(i, i)]
+        );
+    }
+}
