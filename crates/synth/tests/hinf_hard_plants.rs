@@ -661,3 +661,4 @@ fn exact_cancellation_zero_optimum() {
         1e-6 * scale
     );
 }
+

@@ -19,8 +19,8 @@
 //!    no level could be decided, the H2 controller at its own closed-loop norm;
 //! 6. certify on the user's plant ([`certificate`]).
 //!
-//! A plant whose optimum is 0 (or below [`GAMMA_FLOOR_REL`] times the H2 controller's
-//! closed-loop norm) gets its controller at that floor, with
+//! A plant whose optimum is 0 (or below [`GAMMA_FLOOR_REL`] times the plant's scale, see
+//! [`plant_scale`]) gets its controller at that floor, with
 //! [`Certificate::gamma_opt_is_zero`] set.
 
 mod assumptions;
@@ -118,8 +118,8 @@ pub fn synthesize(
     let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
         detail: e.to_string(),
     })?;
-    assumptions::check_a1(&partition)?;
     let balanced = scaling::balance_states(&partition);
+    assumptions::check_a1(&balanced.plant)?;
     let normalized = normalize::normalize(&balanced.plant)?;
     assumptions::check_a3_a4(&normalized.plant)?;
     let np = &normalized.plant;
@@ -130,11 +130,13 @@ pub fn synthesize(
         Some((h, norm))
     });
     let h2_norm = h2.as_ref().map(|(_, n)| n.upper);
+    let scale = plant_scale(&partition, h2_norm);
     let mut steps = Vec::new();
     let search = search_gamma_opt(
         np,
         options,
         h2.as_ref().map(|(h, n)| (&h.pair, n.upper)),
+        scale,
         &mut steps,
     )?;
 
@@ -194,7 +196,8 @@ pub fn synthesize(
     if let Some((h, norm)) = &h2
         && let Ok(k) = central::to_user_coordinates(&h.controller, &normalized)
     {
-        let gamma = norm.value * (1.0 + options.gamma_backoff);
+        let floor = scale.map_or(0.0, |s| s * GAMMA_FLOOR_REL);
+        let gamma = norm.value.max(floor) * (1.0 + options.gamma_backoff);
         let fallback = Bracketed {
             gamma_opt: search.as_ref().map_or(gamma, |b| b.gamma_opt),
             gamma_lower: search.as_ref().map_or(0.0, |b| b.gamma_lower),
@@ -257,13 +260,35 @@ impl User<'_> {
     }
 }
 
+/// The plant's scale, which sets the floor below which γ_opt counts as 0: the larger of the
+/// H2 controller's closed-loop norm (an achievable level) and `σ̄(P11(jω))` at the
+/// magnitude `ω` of `A`'s fastest eigenvalue (at least `σ̄(D11)`: what the disturbance does
+/// to the performance output without control, at a frequency that slow poles and
+/// near-integrators do not inflate). The H2 norm alone is no scale when it is itself
+/// rounding, as for a plant whose `w → z` the controller cancels exactly.
+pub fn plant_scale(p: &Partition, h2_norm: Option<f64>) -> Option<f64> {
+    let p11 = StateSpace::new(p.a.clone(), p.b1.clone(), p.c1.clone(), p.d11.clone()).ok()?;
+    let fastest = p11
+        .poles()
+        .ok()?
+        .iter()
+        .map(|l| l.norm())
+        .fold(0.0, f64::max);
+    let open_loop = p11.sigma_max(fastest).unwrap_or(0.0);
+    let d11 = lti::linalg::sigma_max(p.d11.as_ref()).unwrap_or(0.0);
+    let scale = h2_norm.unwrap_or(0.0).max(open_loop).max(d11);
+    (scale.is_finite() && scale > 0.0).then_some(scale)
+}
+
 /// Finds γ_opt to `gamma_rel_tol` (see [`bracket`]). `h2` is the H2 solution with its
-/// controller's certified closed-loop norm. `Ok(Err(why))` when no level was found feasible
-/// (the caller may still deliver the H2 controller).
+/// controller's certified closed-loop norm, `scale` the plant's ([`plant_scale`]).
+/// `Ok(Err(why))` when no level was found feasible (the caller may still deliver the H2
+/// controller).
 fn search_gamma_opt(
     np: &Partition,
     options: &HinfOptions,
     h2: Option<(&RiccatiPair, f64)>,
+    scale: Option<f64>,
     steps: &mut Vec<GammaStep>,
 ) -> Result<Result<Bracketed, String>, HinfError> {
     let d11 = riccati_pair::d11_bound(np);
@@ -286,8 +311,11 @@ fn search_gamma_opt(
             }
             (hi, false)
         }
+        // Never below the floor: an H2 norm under it is rounding of a zero optimum.
         None => (
-            proven.map_or(FALLBACK_START * d11.max(0.1), |n| n * (1.0 + H2_START_MARGIN)),
+            proven.map_or(FALLBACK_START * d11.max(0.1), |n| {
+                (n * (1.0 + H2_START_MARGIN)).max(scale.map_or(0.0, |s| s * GAMMA_FLOOR_REL))
+            }),
             true,
         ),
     };
@@ -301,7 +329,7 @@ fn search_gamma_opt(
     let mut bracket = Bracket::new(
         options.gamma_rel_tol,
         GAMMA_FLOOR_REL,
-        proven,
+        scale,
         lower,
         start,
         can_go_up,

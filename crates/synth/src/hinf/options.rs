@@ -39,11 +39,11 @@ impl Default for HinfOptions {
 /// Relative slack of the certificate: `‖P ⋆ K‖∞ ≤ γ (1 + CERTIFICATE_SLACK)`.
 pub const CERTIFICATE_SLACK: f64 = 1e-6;
 
-/// γ_opt below `GAMMA_FLOOR_REL` times the plant's own scale (the closed-loop H∞ norm of
-/// its H2 controller, a certified controller that exists under A1–A4) counts as 0 to working
-/// precision: the search does not go below that floor, and the controller is delivered at
-/// it. At 1e-8 the Riccati equations at the floor still have `γ²` terms 16 decades above
-/// rounding of the plant's data.
+/// γ_opt below `GAMMA_FLOOR_REL` times the plant's own scale ([`super::plant_scale`]: the
+/// closed-loop norm of its H2 controller or the open-loop gain from `w` to `z`, whichever is
+/// larger) counts as 0 to working precision: the search does not go below that floor, and
+/// the controller is delivered at it. At 1e-8 the `γ²` terms of the Riccati equations at the
+/// floor are still 1e-16 of the plant's, at the edge of double precision.
 pub const GAMMA_FLOOR_REL: f64 = 1e-8;
 
 /// Largest factor by which the search raises a level looking for a feasible one, from the
