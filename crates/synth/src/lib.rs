@@ -3,6 +3,7 @@
 //! - [`design`]: design files (`designs/*.ron`);
 //! - [`riccati`]: stabilising solutions of the H∞ Riccati equations;
 //! - [`hinf`]: γ-iteration and the certified central controller;
+//! - [`compleib`]: the COMPleib H∞ benchmark plants, their expected classes and verdicts;
 //! - [`controller_file`]: controller files and their certificates;
 //! - [`pipeline`]: design → controller file;
 //! - [`psm`]: parameter set mapping, the reduction of the quasi-LPV model (30), (48);
@@ -13,6 +14,7 @@
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod compleib;
 pub mod controller_file;
 pub mod design;
 mod error;

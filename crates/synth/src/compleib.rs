@@ -1,0 +1,774 @@
+//! The COMPleib H∞ output-feedback benchmark (F. Leibfritz, "COMPleib: COnstrained
+//! Matrix-optimization Problem library", Tech. report, Universität Trier, 2004): a typed loader
+//! for `data/compleib/compleib.json` (its fields are described in `data/compleib/README.md`),
+//! the class each plant is expected to fall in, and [`run()`], which times [`synthesize`] on
+//! one plant and judges the result against that class.
+//!
+//! Classes and verdicts:
+//! - [`PlantClass::Regular`] (D12, D21 of full rank, (A, B2) stabilisable, with a reference
+//!   γ_ref): passes iff a certified controller comes back with `|γ_opt/γ_ref − 1| ≤`
+//!   [`GAMMA_REL_TOL`];
+//! - [`PlantClass::Uncontrollable`] (the data's `stabilizable` flag is false): passes iff
+//!   synthesis refuses it with assumption A1 and the message names the mode
+//!   (`not stabilisable`, `λ =`);
+//! - [`PlantClass::Singular`] (not regular): passes iff synthesis refuses it with assumption
+//!   A2 naming the rank condition (`full column rank` or `full row rank`).
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use lti::{LtiError, Matrix, StateSpace};
+use serde::Deserialize;
+use thiserror::Error;
+
+use crate::hinf::{HinfDesign, HinfError, HinfOptions, synthesize};
+
+/// Largest relative distance `|γ_opt/γ_ref − 1|` for a regular plant to pass.
+pub const GAMMA_REL_TOL: f64 = 1e-4;
+
+/// SB10AD's γ is flagged as wrong when it lies below γ_ref by more than this, relatively.
+pub const SB10AD_GAMMA_REL_TOL: f64 = 1e-3;
+
+/// SB10AD's own controller is flagged when its closed-loop norm exceeds SB10AD's γ by more
+/// than this factor (an infinite norm, a controller that does not stabilise, included).
+pub const SB10AD_NORM_FACTOR: f64 = 1.1;
+
+/// Errors of reading the benchmark data.
+#[derive(Debug, Error)]
+pub enum CompleibError {
+    /// The file could not be read.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The text is not a JSON object (with `Infinity`, `-Infinity`, `NaN` allowed as numbers).
+    #[error("COMPleib data is not a JSON object of plants: {source}")]
+    Json {
+        /// The parser's error (line and column).
+        source: serde_json::Error,
+    },
+    /// A plant's entry has a missing, unknown or mistyped field.
+    #[error("plant {plant}: {source}")]
+    Entry {
+        /// The plant's name.
+        plant: String,
+        /// What is wrong.
+        source: serde_json::Error,
+    },
+    /// A matrix of a plant has the wrong shape or a non-finite entry.
+    #[error("plant {plant}: {source}")]
+    Matrix {
+        /// The plant's name.
+        plant: String,
+        /// Which matrix, with the expected and found shapes or the offending entry.
+        source: LtiError,
+    },
+    /// A key of `gamma_regularized` is not a positive number ε.
+    #[error("plant {plant}: gamma_regularized key {key:?} is not a positive number ε")]
+    Epsilon {
+        /// The plant's name.
+        plant: String,
+        /// The key.
+        key: String,
+    },
+    /// A regular, stabilisable plant has no usable reference γ.
+    #[error(
+        "plant {plant}: regular and stabilisable, so gamma_ref must be a positive finite number (found {found:?})"
+    )]
+    MissingReference {
+        /// The plant's name.
+        plant: String,
+        /// What was there.
+        found: Option<f64>,
+    },
+}
+
+/// The assumption checks recorded in the data (`flags`).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Flags {
+    /// D12 has full column rank.
+    pub d12_full_col_rank: bool,
+    /// D21 has full row rank.
+    pub d21_full_row_rank: bool,
+    /// (A, B2) is stabilisable.
+    pub stabilizable: bool,
+    /// (C2, A) is detectable.
+    pub detectable: bool,
+    /// The A3 pencil `[A − jωI, B2; C1, D12]` has full column rank on the imaginary axis.
+    pub a3_imag_axis_ok: bool,
+    /// Smallest relative singular value of the A3 pencil found.
+    pub a3_min_rel_sv: f64,
+    /// The A4 pencil `[A − jωI, B1; C2, D21]` has full row rank on the imaginary axis.
+    pub a4_imag_axis_ok: bool,
+    /// Smallest relative singular value of the A4 pencil found.
+    pub a4_min_rel_sv: f64,
+    /// D11 = 0.
+    pub d11_zero: bool,
+    /// A is Hurwitz.
+    pub a_stable: bool,
+}
+
+/// What a plant is expected to do under the Riccati synthesis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PlantClass {
+    /// Full-rank D12, D21 and stabilisable: synthesis must certify γ_opt = γ_ref.
+    Regular {
+        /// The reference optimum.
+        gamma_ref: f64,
+    },
+    /// (A, B2) not stabilisable: synthesis must refuse it with A1, naming the mode.
+    Uncontrollable,
+    /// D12 or D21 rank deficient: synthesis must refuse it with A2 (for now).
+    Singular,
+}
+
+impl PlantClass {
+    /// `"regular"`, `"uncontrollable"` or `"singular"`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            Self::Regular { .. } => "regular",
+            Self::Uncontrollable => "uncontrollable",
+            Self::Singular => "singular",
+        }
+    }
+
+    /// The reference γ of a regular plant.
+    pub fn gamma_ref(&self) -> Option<f64> {
+        match self {
+            Self::Regular { gamma_ref } => Some(*gamma_ref),
+            _ => None,
+        }
+    }
+}
+
+/// One COMPleib plant with its reference values, as a generalized plant for
+/// `hinfsyn(P, nmeas, ncon)`.
+#[derive(Debug, Clone)]
+pub struct BenchmarkPlant {
+    /// COMPleib's name (`AC4`, `EB1`, …).
+    pub name: String,
+    /// Number of states.
+    pub nx: usize,
+    /// Number of measurements (rows of C2, the last outputs).
+    pub nmeas: usize,
+    /// Number of controls (columns of B2, the last inputs).
+    pub ncon: usize,
+    /// D12 full column rank and D21 full row rank.
+    pub regular: bool,
+    /// The recorded assumption checks.
+    pub flags: Flags,
+    /// The expected class (from `flags.stabilizable`, `regular` and `gamma_ref`).
+    pub class: PlantClass,
+    /// The reference optimum (regular plants).
+    pub gamma_ref: Option<f64>,
+    /// Which routes agreed on `gamma_ref`.
+    pub ref_basis: Option<String>,
+    /// SLICOT SB10AD's γ.
+    pub gamma_sb10ad: Option<f64>,
+    /// Closed-loop H∞ norm of SB10AD's own controller (infinite: not stabilising).
+    pub sb10ad_controller_norm: Option<f64>,
+    /// The LMI optimum from an SDP solver (a hint; see `lmi_status`).
+    pub gamma_lmi: Option<f64>,
+    /// The SDP solver's status (`optimal`, `optimal_inaccurate`).
+    pub lmi_status: Option<String>,
+    /// Singular plants: `(ε, γ_opt)` of the ε-regularised problem, ε decreasing; `None` for a
+    /// failed or inaccurate solve.
+    pub gamma_regularized: Vec<(f64, Option<f64>)>,
+    /// Singular plants: an estimate of the infimal γ.
+    pub gamma_singular_est: Option<f64>,
+    /// `P` with `B = [B1 B2]`, `C = [C1; C2]`, `D = [D11 D12; D21 D22]`.
+    pub plant: StateSpace,
+}
+
+/// Something wrong with SB10AD's result on a plant, judged from the data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sb10adNote {
+    /// SB10AD's γ is below γ_ref by more than [`SB10AD_GAMMA_REL_TOL`] relative: no controller
+    /// achieves it.
+    BelowOptimum {
+        /// SB10AD's γ.
+        gamma_sb10ad: f64,
+        /// The reference optimum.
+        gamma_ref: f64,
+    },
+    /// SB10AD's controller has a closed-loop norm above [`SB10AD_NORM_FACTOR`] times its γ,
+    /// or does not stabilise (infinite norm).
+    ControllerNorm {
+        /// SB10AD's γ.
+        gamma_sb10ad: f64,
+        /// The closed-loop norm of its controller.
+        controller_norm: f64,
+    },
+}
+
+impl fmt::Display for Sb10adNote {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Self::BelowOptimum {
+                gamma_sb10ad,
+                gamma_ref,
+            } => write!(
+                f,
+                "SB10AD's γ = {gamma_sb10ad:.6} is below γ_ref = {gamma_ref:.6} ({:.1e} relative)",
+                1.0 - gamma_sb10ad / gamma_ref
+            ),
+            Self::ControllerNorm { controller_norm, .. } if !controller_norm.is_finite() => {
+                write!(f, "SB10AD's controller does not stabilise")
+            }
+            Self::ControllerNorm {
+                gamma_sb10ad,
+                controller_norm,
+            } => write!(
+                f,
+                "SB10AD's controller reaches {controller_norm:.6}, {:.2}× its γ = {gamma_sb10ad:.6}",
+                controller_norm / gamma_sb10ad
+            ),
+        }
+    }
+}
+
+impl BenchmarkPlant {
+    /// What is known to be wrong with SB10AD's result on this plant (empty when nothing is,
+    /// or when SB10AD has no result).
+    pub fn sb10ad_notes(&self) -> Vec<Sb10adNote> {
+        let mut notes = Vec::new();
+        let Some(gamma_sb10ad) = self.gamma_sb10ad else {
+            return notes;
+        };
+        if let Some(gamma_ref) = self.gamma_ref
+            && gamma_sb10ad < gamma_ref * (1.0 - SB10AD_GAMMA_REL_TOL)
+        {
+            notes.push(Sb10adNote::BelowOptimum {
+                gamma_sb10ad,
+                gamma_ref,
+            });
+        }
+        if let Some(controller_norm) = self.sb10ad_controller_norm
+            && !(controller_norm <= SB10AD_NORM_FACTOR * gamma_sb10ad)
+        {
+            notes.push(Sb10adNote::ControllerNorm {
+                gamma_sb10ad,
+                controller_norm,
+            });
+        }
+        notes
+    }
+}
+
+/// A number that may be written `Infinity`, `-Infinity` or `NaN` (quoted by
+/// [`quote_non_finite`] before parsing).
+#[derive(Debug, Clone, Copy)]
+struct Real(f64);
+
+impl<'de> Deserialize<'de> for Real {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visitor;
+        impl serde::de::Visitor<'_> for Visitor {
+            type Value = Real;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a number (or Infinity, -Infinity, NaN)")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Real, E> {
+                Ok(Real(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Real, E> {
+                Ok(Real(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Real, E> {
+                Ok(Real(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Real, E> {
+                match v {
+                    "Infinity" => Ok(Real(f64::INFINITY)),
+                    "-Infinity" => Ok(Real(f64::NEG_INFINITY)),
+                    "NaN" => Ok(Real(f64::NAN)),
+                    _ => Err(E::invalid_value(serde::de::Unexpected::Str(v), &self)),
+                }
+            }
+        }
+        deserializer.deserialize_any(Visitor)
+    }
+}
+
+type Rows = Vec<Vec<Real>>;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+struct RawMatrices {
+    A: Rows,
+    B1: Rows,
+    B2: Rows,
+    C1: Rows,
+    C2: Rows,
+    D11: Rows,
+    D12: Rows,
+    D21: Rows,
+    D22: Rows,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEntry {
+    plant: RawMatrices,
+    nx: usize,
+    nmeas: usize,
+    ncon: usize,
+    regular: bool,
+    flags: Flags,
+    gamma_ref: Option<Real>,
+    ref_basis: Option<String>,
+    gamma_sb10ad: Option<Real>,
+    sb10ad_controller_norm: Option<Real>,
+    gamma_lmi: Option<Real>,
+    lmi_status: Option<String>,
+    gamma_regularized: Option<std::collections::BTreeMap<String, Option<Real>>>,
+    gamma_singular_est: Option<Real>,
+}
+
+/// Reads the benchmark file (see [`parse`]).
+pub fn load(path: &Path) -> Result<Vec<BenchmarkPlant>, CompleibError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CompleibError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse(&text)
+}
+
+/// Parses the benchmark data: a JSON object keyed by plant name (in the order of the keys),
+/// where `Infinity`, `-Infinity` and `NaN` may stand for numbers. Every matrix is checked
+/// against `nx`, `nmeas`, `ncon` and the sizes of `w` and `z` read from `B1` and `C1`
+/// (from `D11` when `nx = 0`).
+pub fn parse(text: &str) -> Result<Vec<BenchmarkPlant>, CompleibError> {
+    let quoted = quote_non_finite(text);
+    let entries: serde_json::Map<String, serde_json::Value> =
+        serde_json::from_str(&quoted).map_err(|source| CompleibError::Json { source })?;
+    entries
+        .into_iter()
+        .map(|(name, value)| {
+            let raw: RawEntry = serde_json::from_value(value).map_err(|source| CompleibError::Entry {
+                plant: name.clone(),
+                source,
+            })?;
+            build(name, raw)
+        })
+        .collect()
+}
+
+fn build(name: String, raw: RawEntry) -> Result<BenchmarkPlant, CompleibError> {
+    let plant = assemble(&name, &raw)?;
+    let real = |r: Option<Real>| r.map(|Real(v)| v);
+    let gamma_ref = real(raw.gamma_ref);
+    let class = if !raw.flags.stabilizable {
+        PlantClass::Uncontrollable
+    } else if !raw.regular {
+        PlantClass::Singular
+    } else {
+        match gamma_ref {
+            Some(g) if g.is_finite() && g > 0.0 => PlantClass::Regular { gamma_ref: g },
+            found => {
+                return Err(CompleibError::MissingReference { plant: name, found });
+            }
+        }
+    };
+    let mut gamma_regularized = Vec::new();
+    for (key, gamma) in raw.gamma_regularized.unwrap_or_default() {
+        match key.parse::<f64>() {
+            Ok(eps) if eps.is_finite() && eps > 0.0 => gamma_regularized.push((eps, real(gamma))),
+            _ => return Err(CompleibError::Epsilon { plant: name, key }),
+        }
+    }
+    gamma_regularized.sort_by(|a, b| b.0.total_cmp(&a.0));
+    Ok(BenchmarkPlant {
+        name,
+        nx: raw.nx,
+        nmeas: raw.nmeas,
+        ncon: raw.ncon,
+        regular: raw.regular,
+        flags: raw.flags,
+        class,
+        gamma_ref,
+        ref_basis: raw.ref_basis,
+        gamma_sb10ad: real(raw.gamma_sb10ad),
+        sb10ad_controller_norm: real(raw.sb10ad_controller_norm),
+        gamma_lmi: real(raw.gamma_lmi),
+        lmi_status: raw.lmi_status,
+        gamma_regularized,
+        gamma_singular_est: real(raw.gamma_singular_est),
+        plant,
+    })
+}
+
+/// Checks every block's shape and entries and assembles `P` in the `hinfsyn` partition.
+fn assemble(name: &str, raw: &RawEntry) -> Result<StateSpace, CompleibError> {
+    let m = &raw.plant;
+    let (nx, nmeas, ncon) = (raw.nx, raw.nmeas, raw.ncon);
+    let first_len = |rows: &Rows| rows.first().map_or(0, Vec::len);
+    let (nw, nz) = if nx > 0 {
+        (first_len(&m.B1), m.C1.len())
+    } else {
+        (first_len(&m.D11), m.D11.len())
+    };
+    let block = |matrix: &str, rows: &Rows, nrows: usize, ncols: usize| {
+        let values: Vec<Vec<f64>> = rows.iter().map(|r| r.iter().map(|x| x.0).collect()).collect();
+        lti::linalg::from_rows(matrix, &values, nrows, ncols).map_err(|source| CompleibError::Matrix {
+            plant: name.to_string(),
+            source,
+        })
+    };
+    let a = block("A", &m.A, nx, nx)?;
+    let b1 = block("B1", &m.B1, nx, nw)?;
+    let b2 = block("B2", &m.B2, nx, ncon)?;
+    let c1 = block("C1", &m.C1, nz, nx)?;
+    let c2 = block("C2", &m.C2, nmeas, nx)?;
+    let d11 = block("D11", &m.D11, nz, nw)?;
+    let d12 = block("D12", &m.D12, nz, ncon)?;
+    let d21 = block("D21", &m.D21, nmeas, nw)?;
+    let d22 = block("D22", &m.D22, nmeas, ncon)?;
+    let cat = |blocks: [&Matrix; 2]| lti::linalg::hcat(&[blocks[0].as_ref(), blocks[1].as_ref()]);
+    let b = cat([&b1, &b2]);
+    let c = lti::linalg::vcat(&[c1.as_ref(), c2.as_ref()]);
+    let d = lti::linalg::vcat(&[cat([&d11, &d12]).as_ref(), cat([&d21, &d22]).as_ref()]);
+    StateSpace::new(a, b, c, d).map_err(|source| CompleibError::Matrix {
+        plant: name.to_string(),
+        source,
+    })
+}
+
+/// Quotes the non-standard literals `Infinity`, `-Infinity` and `NaN` that Python's `json`
+/// writes, outside strings, so that a JSON parser accepts them (as strings, which [`Real`]
+/// reads back as numbers). Outside strings no other JSON token contains those letters.
+fn quote_non_finite(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.contains("Infinity") && !text.contains("NaN") {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 16);
+    let mut in_string = false;
+    let mut escaped = false;
+    let mut rest = text;
+    while let Some(c) = rest.chars().next() {
+        if in_string {
+            match c {
+                _ if escaped => escaped = false,
+                '\\' => escaped = true,
+                '"' => in_string = false,
+                _ => {}
+            }
+        } else if c == '"' {
+            in_string = true;
+        } else if let Some(token) = ["-Infinity", "Infinity", "NaN"]
+            .into_iter()
+            .find(|t| rest.starts_with(t))
+        {
+            out.push('"');
+            out.push_str(token);
+            out.push('"');
+            rest = &rest[token.len()..];
+            continue;
+        }
+        out.push(c);
+        rest = &rest[c.len_utf8()..];
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// The outcome of one plant, with the verdict against its class.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// The plant did what its class requires.
+    Pass,
+    /// It did not.
+    Fail {
+        /// Why.
+        reason: String,
+    },
+}
+
+impl Verdict {
+    /// Whether the verdict is [`Verdict::Pass`].
+    pub fn passed(&self) -> bool {
+        matches!(self, Self::Pass)
+    }
+}
+
+impl fmt::Display for Verdict {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Pass => f.write_str("pass"),
+            Self::Fail { reason } => write!(f, "FAIL: {reason}"),
+        }
+    }
+}
+
+/// One plant run through [`synthesize`].
+#[derive(Debug, Clone)]
+pub struct BenchmarkRow {
+    /// The plant's name.
+    pub name: String,
+    /// Number of states.
+    pub nx: usize,
+    /// Number of measurements.
+    pub nmeas: usize,
+    /// Number of controls.
+    pub ncon: usize,
+    /// The expected class (with γ_ref for regular plants).
+    pub class: PlantClass,
+    /// What [`synthesize`] returned.
+    pub outcome: Result<HinfDesign, HinfError>,
+    /// Wall-clock time of [`synthesize`].
+    pub elapsed: Duration,
+    /// SLICOT SB10AD's γ, from the data.
+    pub gamma_sb10ad: Option<f64>,
+    /// What is known to be wrong with SB10AD's result ([`BenchmarkPlant::sb10ad_notes`]).
+    pub sb10ad_notes: Vec<Sb10adNote>,
+    /// The verdict against the class.
+    pub verdict: Verdict,
+}
+
+impl BenchmarkRow {
+    /// The assumption of a refusal (`"A1"` … `"A4"`), if the outcome is one.
+    pub fn refused_assumption(&self) -> Option<&'static str> {
+        match &self.outcome {
+            Err(HinfError::Assumption { assumption, .. }) => Some(*assumption),
+            _ => None,
+        }
+    }
+}
+
+/// Synthesises a controller for `plant` with `options`, timing [`synthesize`], and judges
+/// the outcome against the plant's class.
+pub fn run(plant: &BenchmarkPlant, options: &HinfOptions) -> BenchmarkRow {
+    let start = Instant::now();
+    let outcome = synthesize(&plant.plant, plant.nmeas, plant.ncon, options);
+    let elapsed = start.elapsed();
+    let verdict = judge(plant.class, &outcome);
+    BenchmarkRow {
+        name: plant.name.clone(),
+        nx: plant.nx,
+        nmeas: plant.nmeas,
+        ncon: plant.ncon,
+        class: plant.class,
+        outcome,
+        elapsed,
+        gamma_sb10ad: plant.gamma_sb10ad,
+        sb10ad_notes: plant.sb10ad_notes(),
+        verdict,
+    }
+}
+
+fn judge(class: PlantClass, outcome: &Result<HinfDesign, HinfError>) -> Verdict {
+    let fail = |reason: String| Verdict::Fail { reason };
+    let refusal = |assumption: &str, needles: &[&[&str]], what: &str| match outcome {
+        Ok(design) => fail(format!(
+            "expected a refusal with {assumption}, got a certified controller (γ_opt = {:.9e})",
+            design.gamma_opt
+        )),
+        Err(e @ HinfError::Assumption { assumption: a, .. }) if *a == assumption => {
+            let text = e.to_string();
+            if needles.iter().any(|all| all.iter().all(|n| text.contains(n))) {
+                Verdict::Pass
+            } else {
+                fail(format!(
+                    "refused with {assumption} but the message does not name {what}: {e}"
+                ))
+            }
+        }
+        Err(e) => fail(format!("expected a refusal with {assumption}, got: {e}")),
+    };
+    match class {
+        PlantClass::Regular { gamma_ref } => match outcome {
+            Ok(design) => {
+                let rel = design.gamma_opt / gamma_ref - 1.0;
+                if rel.abs() <= GAMMA_REL_TOL {
+                    Verdict::Pass
+                } else {
+                    fail(format!(
+                        "γ_opt = {:.9e} is {rel:+.2e} relative to γ_ref = {gamma_ref:.9e} (tolerance {GAMMA_REL_TOL:.0e})",
+                        design.gamma_opt
+                    ))
+                }
+            }
+            Err(e) => fail(format!("not certified (γ_ref = {gamma_ref:.9e}): {e}")),
+        },
+        PlantClass::Uncontrollable => refusal("A1", &[&["not stabilisable", "λ ="]], "the mode"),
+        PlantClass::Singular => refusal(
+            "A2",
+            &[&["full column rank"], &["full row rank"]],
+            "the rank condition",
+        ),
+    }
+}
+
+/// Passed and total counts of one class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Tally {
+    /// Plants whose verdict passed.
+    pub passed: usize,
+    /// Plants of the class.
+    pub total: usize,
+}
+
+/// The verdicts of a run, by class.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Regular plants certified within [`GAMMA_REL_TOL`] of γ_ref.
+    pub regular: Tally,
+    /// Uncontrollable plants refused with A1 naming the mode.
+    pub uncontrollable: Tally,
+    /// The names of the uncontrollable plants.
+    pub uncontrollable_names: Vec<String>,
+    /// Singular plants refused with A2 naming the rank condition.
+    pub singular: Tally,
+    /// The plants whose verdict failed.
+    pub failed: Vec<String>,
+    /// Sum of the synthesis times.
+    pub total_time: Duration,
+}
+
+impl Summary {
+    /// Tallies the rows.
+    pub fn of(rows: &[BenchmarkRow]) -> Self {
+        let mut s = Self {
+            regular: Tally::default(),
+            uncontrollable: Tally::default(),
+            uncontrollable_names: Vec::new(),
+            singular: Tally::default(),
+            failed: Vec::new(),
+            total_time: Duration::ZERO,
+        };
+        for row in rows {
+            let tally = match row.class {
+                PlantClass::Regular { .. } => &mut s.regular,
+                PlantClass::Uncontrollable => {
+                    s.uncontrollable_names.push(row.name.clone());
+                    &mut s.uncontrollable
+                }
+                PlantClass::Singular => &mut s.singular,
+            };
+            tally.total += 1;
+            if row.verdict.passed() {
+                tally.passed += 1;
+            } else {
+                s.failed.push(row.name.clone());
+            }
+            s.total_time += row.elapsed;
+        }
+        s
+    }
+
+    /// Whether every verdict passed.
+    pub fn all_passed(&self) -> bool {
+        self.failed.is_empty()
+    }
+}
+
+impl fmt::Display for Summary {
+    /// `regular 8/8 certified within 1e-4 · REA4 refused (A1) · singular 58/58 refused (A2) ·
+    /// total time 0.12 s` (classes without plants left out).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut parts = Vec::new();
+        if self.regular.total > 0 {
+            parts.push(format!(
+                "regular {}/{} certified within {GAMMA_REL_TOL:.0e}",
+                self.regular.passed, self.regular.total
+            ));
+        }
+        let u = self.uncontrollable;
+        if u.total > 0 {
+            parts.push(if u.passed == u.total {
+                format!("{} refused (A1)", self.uncontrollable_names.join(", "))
+            } else {
+                format!("uncontrollable {}/{} refused (A1)", u.passed, u.total)
+            });
+        }
+        if self.singular.total > 0 {
+            parts.push(format!(
+                "singular {}/{} refused (A2)",
+                self.singular.passed, self.singular.total
+            ));
+        }
+        parts.push(format!("total time {:.2} s", self.total_time.as_secs_f64()));
+        f.write_str(&parts.join(" · "))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TINY: &str = r#"{
+        "T1": {
+            "plant": {
+                "A": [[-1.0]], "B1": [[1.0, 0.0]], "B2": [[1.0]],
+                "C1": [[1.0], [0.0]], "C2": [[1.0]],
+                "D11": [[0.0, 0.0], [0.0, 0.0]], "D12": [[0.0], [1.0]],
+                "D21": [[0.0, 1.0]], "D22": [[0.0]]
+            },
+            "nx": 1, "nmeas": 1, "ncon": 1, "regular": true,
+            "flags": {
+                "d12_full_col_rank": true, "d21_full_row_rank": true, "stabilizable": true,
+                "detectable": true, "a3_imag_axis_ok": true, "a3_min_rel_sv": 0.5,
+                "a4_imag_axis_ok": true, "a4_min_rel_sv": 0.5, "d11_zero": true, "a_stable": true
+            },
+            "gamma_ref": 1.5, "ref_basis": "sb10ad+riccati", "gamma_sb10ad": 1.0,
+            "sb10ad_controller_norm": Infinity, "gamma_lmi": null, "lmi_status": null,
+            "gamma_regularized": {"1e-06": null, "0.01": 2.0}, "gamma_singular_est": null
+        }
+    }"#;
+
+    #[test]
+    fn loads_the_partition_and_non_finite_literals() {
+        let plants = parse(TINY).unwrap();
+        let p = &plants[0];
+        assert_eq!(p.name, "T1");
+        assert_eq!(p.class, PlantClass::Regular { gamma_ref: 1.5 });
+        assert_eq!(
+            (p.plant.ninputs(), p.plant.noutputs(), p.plant.nstates()),
+            (3, 3, 1)
+        );
+        assert_eq!(p.plant.d()[(1, 2)], 1.0);
+        assert_eq!(p.plant.d()[(2, 1)], 1.0);
+        assert_eq!(p.sb10ad_controller_norm, Some(f64::INFINITY));
+        assert_eq!(p.gamma_regularized, vec![(0.01, Some(2.0)), (1e-6, None)]);
+        let notes = p.sb10ad_notes();
+        assert!(matches!(notes[0], Sb10adNote::BelowOptimum { .. }));
+        assert!(notes[1].to_string().contains("does not stabilise"));
+    }
+
+    #[test]
+    fn malformed_matrices_name_plant_matrix_and_shape() {
+        let bad = TINY.replace(r#""B2": [[1.0]]"#, r#""B2": [[1.0, 2.0]]"#);
+        let e = parse(&bad).unwrap_err().to_string();
+        assert!(
+            e.contains("T1") && e.contains("B2") && e.contains("1×2") && e.contains("1×1"),
+            "{e}"
+        );
+        let inf = TINY.replace(r#""A": [[-1.0]]"#, r#""A": [[NaN]]"#);
+        let e = parse(&inf).unwrap_err().to_string();
+        assert!(
+            e.contains("T1") && e.contains("matrix A") && e.contains("non-finite"),
+            "{e}"
+        );
+        let missing = TINY.replace(r#""gamma_ref": 1.5"#, r#""gamma_ref": null"#);
+        assert!(matches!(
+            parse(&missing),
+            Err(CompleibError::MissingReference { .. })
+        ));
+        let unknown = TINY.replace(r#""nx": 1"#, r#""nx": 1, "nz": 2"#);
+        let e = parse(&unknown).unwrap_err().to_string();
+        assert!(e.contains("T1") && e.contains("nz"), "{e}");
+    }
+
+    #[test]
+    fn literals_inside_strings_are_left_alone() {
+        assert_eq!(
+            quote_non_finite(r#"{"a\"NaN": -Infinity, "b": "Infinity"}"#),
+            r#"{"a\"NaN": "-Infinity", "b": "Infinity"}"#
+        );
+    }
+}
