@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
+mod bench_hinf;
 mod evaluate;
 mod inspect;
 mod model;
@@ -46,6 +47,8 @@ enum Command {
     Simulate(simulate::Args),
     /// The trade-off study over the scenario's designs: tables, report, plots.
     Evaluate(evaluate::Args),
+    /// Run the H∞ synthesis on the COMPleib benchmark plants and judge every result.
+    BenchHinf(bench_hinf::Args),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
         Command::Model(args) => model::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Evaluate(args) => evaluate::run(args),
+        Command::BenchHinf(args) => bench_hinf::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

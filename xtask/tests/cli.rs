@@ -706,3 +706,128 @@ fn polytopic_export_writes_every_vertex_or_the_one_asked_for() {
     );
     assert!(stderr.contains("is a design file"), "{stderr}");
 }
+
+/// `bench-hinf` runs from the workspace root, where its default data path points.
+fn workspace_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("xtask sits in the workspace")
+}
+
+#[test]
+fn bench_hinf_json_has_rows_and_summary() {
+    let out = run(&["bench-hinf", "--only", "REA4,AC4", "--json"], workspace_root());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_ne!(out.status.code(), Some(101), "panic:\n{stderr}");
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout is not JSON ({e}):\n{}\n{stderr}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    });
+    let rows = v["rows"].as_array().expect("rows array");
+    let names: Vec<&str> = rows.iter().map(|r| r["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["AC4", "REA4"], "in the data's order");
+    for row in rows {
+        for key in [
+            "name",
+            "nx",
+            "nmeas",
+            "ncon",
+            "class",
+            "gamma_opt",
+            "gamma",
+            "norm_over_gamma",
+            "refused",
+            "error",
+            "time_ms",
+            "gamma_ref",
+            "gamma_sb10ad",
+            "sb10ad_notes",
+            "verdict",
+            "reason",
+        ] {
+            assert!(row.get(key).is_some(), "row {} lacks {key}", row["name"]);
+        }
+    }
+    let (ac4, rea4) = (&rows[0], &rows[1]);
+    assert_eq!(rea4["class"], "uncontrollable");
+    assert_eq!(rea4["verdict"], "pass", "{rea4}");
+    assert_eq!(rea4["refused"], "A1");
+    assert!(
+        rea4["error"].as_str().unwrap().contains("not stabilisable"),
+        "{rea4}"
+    );
+    assert_eq!(ac4["class"], "regular");
+    assert!(ac4["gamma_ref"].as_f64().unwrap() > 0.0);
+    let summary = &v["summary"];
+    assert_eq!(summary["uncontrollable"]["passed"], 1);
+    assert_eq!(summary["regular"]["total"], 1);
+    assert_eq!(summary["singular"]["total"], 0);
+    assert!(
+        summary["line"].as_str().unwrap().contains("REA4 refused (A1)"),
+        "{summary}"
+    );
+    // The exit status follows the verdicts.
+    assert_eq!(out.status.success(), ac4["verdict"] == "pass", "{stderr}");
+}
+
+#[test]
+fn bench_hinf_rejects_malformed_data_and_unknown_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("bad.json");
+    // B2 of a one-state plant given as 1×2 for one control.
+    std::fs::write(
+        &data,
+        r#"{"BAD1": {
+            "plant": {"A": [[-1.0]], "B1": [[1.0]], "B2": [[1.0, 2.0]], "C1": [[1.0]],
+                      "C2": [[1.0]], "D11": [[0.0]], "D12": [[1.0]], "D21": [[1.0]], "D22": [[0.0]]},
+            "nx": 1, "nmeas": 1, "ncon": 1, "regular": true,
+            "flags": {"d12_full_col_rank": true, "d21_full_row_rank": true, "stabilizable": true,
+                      "detectable": true, "a3_imag_axis_ok": true, "a3_min_rel_sv": 1.0,
+                      "a4_imag_axis_ok": true, "a4_min_rel_sv": 1.0, "d11_zero": true,
+                      "a_stable": true},
+            "gamma_ref": 1.0, "ref_basis": null, "gamma_sb10ad": null,
+            "sb10ad_controller_norm": null, "gamma_lmi": null, "lmi_status": null,
+            "gamma_regularized": null, "gamma_singular_est": null}}"#,
+    )
+    .unwrap();
+    let check = |args: &[&str], what: &str| {
+        let out = run(args, dir.path());
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert!(!out.status.success(), "{what}: succeeded");
+        assert_ne!(out.status.code(), Some(101), "{what}: panic:\n{stderr}");
+        assert!(!stderr.contains("panicked"), "{what}: {stderr}");
+        assert!(stderr.trim_start().starts_with("error"), "{what}: {stderr}");
+        assert!(out.stdout.is_empty(), "{what}: printed a result");
+        stderr
+    };
+    let s = check(&["bench-hinf", "--data", data.to_str().unwrap()], "bad shape");
+    for needle in ["bad.json", "plant BAD1", "matrix B2", "1×2", "expected 1×1"] {
+        assert!(s.contains(needle), "bad shape: stderr lacks {needle:?}:\n{s}");
+    }
+    let s = check(
+        &["bench-hinf", "--data", data.to_str().unwrap(), "--only", "BAD1"],
+        "bad shape with --only",
+    );
+    assert!(s.contains("matrix B2"), "{s}");
+    let s = check(
+        &["bench-hinf", "--only", "NOPE"],
+        "missing default data outside the workspace root",
+    );
+    assert!(s.contains("compleib.json"), "{s}");
+    let s = check(
+        &[
+            "bench-hinf",
+            "--data",
+            workspace_root()
+                .join("crates/synth/data/compleib/compleib.json")
+                .to_str()
+                .unwrap(),
+            "--only",
+            "AC4,NOPE",
+        ],
+        "unknown plant",
+    );
+    assert!(s.contains("NOPE") && s.contains("AC4"), "{s}");
+}
