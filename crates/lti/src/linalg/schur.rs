@@ -138,11 +138,11 @@ pub fn reorder(schur: &mut RealSchur, select: impl Fn(c64) -> bool) -> Result<us
         };
         let size = if pair { 2 } else { 1 };
         if select(lambda) {
-            if k != selected {
-                if let Err(row) = move_up(&mut t, &mut q, n, k, selected) {
-                    outcome = Err(LtiError::SchurSwapRejected { row });
-                    break;
-                }
+            if k != selected
+                && let Err(row) = move_up(&mut t, &mut q, n, k, selected)
+            {
+                outcome = Err(LtiError::SchurSwapRejected { row });
+                break;
             }
             selected += size;
         }
@@ -287,12 +287,13 @@ fn solve_small_sylvester(l: &[f64; 4], p: usize, r: &[f64; 4], q: usize, g: [f64
         if k[s][s].abs() < floor {
             k[s][s] = floor;
         }
-        for i in s + 1..m {
-            let f = k[i][s] / k[s][s];
-            for j in s..m {
-                k[i][j] -= f * k[s][j];
+        let (pivot_row, pivot_rhs) = (k[s], rhs[s]);
+        for (row, b) in k.iter_mut().zip(rhs.iter_mut()).take(m).skip(s + 1) {
+            let f = row[s] / pivot_row[s];
+            for (x, p) in row.iter_mut().zip(&pivot_row).take(m).skip(s) {
+                *x -= f * p;
             }
-            rhs[i] -= f * rhs[s];
+            *b -= f * pivot_rhs;
         }
     }
     let mut z = [0.0f64; 4];
@@ -301,13 +302,13 @@ fn solve_small_sylvester(l: &[f64; 4], p: usize, r: &[f64; 4], q: usize, g: [f64
         z[s] = (rhs[s] - tail) / k[s][s];
     }
     let mut x = [0.0f64; 4];
-    for s in 0..m {
-        let u = perm[s];
-        x[u % p + 2 * (u / p)] = z[s];
+    for (&u, &zs) in perm.iter().zip(&z).take(m) {
+        x[u % p + 2 * (u / p)] = zs;
     }
     x
 }
 
+/// Column-major `n×n` identity.
 fn identity(n: usize) -> Vec<f64> {
     let mut q = vec![0.0; n * n];
     for i in 0..n {
@@ -316,10 +317,12 @@ fn identity(n: usize) -> Vec<f64> {
     q
 }
 
+/// Copies a column-major `n×n` buffer into a matrix.
 fn to_matrix(buf: &[f64], n: usize) -> Matrix {
     Matrix::from_fn(n, n, |i, j| buf[i + j * n])
 }
 
+/// Column-major copy of a matrix.
 fn from_matrix(m: MatRef<'_, f64>) -> Vec<f64> {
     let (r, c) = (m.nrows(), m.ncols());
     let mut buf = vec![0.0; r * c];
@@ -371,13 +374,9 @@ fn reflect_rows<const N: usize>(
 ) {
     for col in a[cols.start * ld..cols.end * ld].chunks_exact_mut(ld) {
         if let Ok(seg) = <&mut [f64; N]>::try_from(&mut col[r..r + N]) {
-            let mut s = 0.0;
-            for i in 0..N {
-                s += u[i] * seg[i];
-            }
-            s *= tau;
-            for i in 0..N {
-                seg[i] -= s * u[i];
+            let s = tau * seg.iter().zip(&u).map(|(x, ui)| x * ui).sum::<f64>();
+            for (x, ui) in seg.iter_mut().zip(&u) {
+                *x -= s * ui;
             }
         }
     }
