@@ -11,14 +11,22 @@
 //! ([`lti::linalg::schur`]), after a symplectic diagonal scaling `diag(D, D⁻¹)` that balances
 //! `A` and gives the quadratic and constant terms equal norms (weighted plants put them
 //! decades apart): the eigenvalues with `Re λ < 0` are reordered to the leading block, whose
-//! Schur vectors `[U₁₁; U₂₁]` span that subspace, and `X = U₂₁ U₁₁⁻¹`. When the residual is
-//! above rounding level, one Newton (Kleinman) step refines `X`: it solves the Lyapunov
+//! Schur vectors `[U₁₁; U₂₁]` span that subspace, and `X = U₂₁ U₁₁⁻¹`. While the residual is
+//! above rounding level, Newton (Kleinman) steps refine `X`: each solves the Lyapunov
 //! equation `(A + RX)ᵀ Δ + Δ (A + RX) + Res(X) = 0` on the real Schur form of `A + RX`, and
-//! the refined `X + Δ` is kept only if its residual is smaller. The result is checked, not
-//! assumed: the relative residual, the closed-loop matrix `A + R X` (it must be stable), and,
-//! when something fails, the Hamiltonian's eigenvalues, to say why `H ∉ dom(Ric)`.
+//! is kept only if it lowers the residual. The result is checked, not assumed: the relative
+//! residual, the closed-loop matrix `A + R X` (it must be stable), and, when something fails,
+//! the Hamiltonian's eigenvalues, to say why `H ∉ dom(Ric)`.
+//!
+//! When the Schur route's `X` fails those checks, the stable subspace is computed a second
+//! way, by the matrix sign function (scaled Newton iteration, Roberts 1971 / Byers 1987),
+//! and its `X` goes through the same refinement and checks. Measured on the paper's
+//! MB-PD/H∞ plant near γ_opt, where `Y∞` has condition 5e6 and the Hamiltonian clusters of
+//! near-integrator weights: the Schur route's `X` there can come out not stabilising, while
+//! the sign function's passes; everywhere else the Schur route is faster and at least as
+//! accurate ([`CareSolution::method`] says which route gave the solution).
 
-use faer::linalg::solvers::Solve;
+use faer::linalg::solvers::{DenseSolveCore, Solve, SolveLstsqCore};
 use faer::{MatRef, c64};
 use lti::linalg::schur::{lyapunov, real_schur, reorder};
 use lti::linalg::{balancing_scale, eigenvalues, eye, hcat, norm_fro, singular_values, symmetric_part, vcat};
@@ -41,8 +49,19 @@ pub struct CareSolution {
     pub condition: f64,
     /// Spectral abscissa of the closed-loop matrix `A + R X` (negative).
     pub closed_loop_abscissa: f64,
-    /// Whether the Newton refinement step was taken and kept (it lowered the residual).
-    pub refined: bool,
+    /// Newton refinement steps taken and kept (each lowered the residual).
+    pub newton_steps: usize,
+    /// Which route gave the stable subspace.
+    pub method: CareMethod,
+}
+
+/// How the stable invariant subspace of the Hamiltonian was computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CareMethod {
+    /// Ordered real Schur form.
+    Schur,
+    /// Matrix sign function (after the Schur route's solution failed its checks).
+    Sign,
 }
 
 /// Why a Hamiltonian has no stabilising Riccati solution in double precision.
@@ -85,12 +104,17 @@ pub enum CareFailure {
 
 /// Relative residual above which the solution is refused.
 const RESIDUAL_LIMIT: f64 = 1e-8;
-/// Relative residual above which one Newton step is tried: below it the residual is at
+/// Relative residual above which Newton steps are tried: below it the residual is at
 /// rounding level and a step cannot improve it.
 const REFINE_ABOVE: f64 = 1e-12;
 /// Condition number of `U₁₁` above which the stable subspace is not taken for a graph
 /// `[I; X]`: `X` would lose all accuracy (`κ ε ≳ 1e-2`).
 const BASIS_LIMIT: f64 = 1e14;
+/// Most Newton steps: from an `X` accurate to `κ ε`, quadratic convergence reaches rounding in
+/// two or three; more means the steps have stopped helping.
+const MAX_NEWTON_STEPS: usize = 4;
+/// Steps of the sign iteration before it is declared not converging.
+const MAX_SIGN_ITERATIONS: usize = 60;
 /// Relative distance `|Re λ|/|λ|` of a closed-loop eigenvalue of `A + RX` from the imaginary
 /// axis below which the split of the Hamiltonian's spectrum is not trusted. Where γ_opt is set
 /// by Hamiltonian eigenvalues reaching the axis, they leave it like `√(γ − γ_opt)`, so this
@@ -107,7 +131,8 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
             basis_condition: 1.0,
             condition: 0.0,
             closed_loop_abscissa: f64::NEG_INFINITY,
-            refined: false,
+            newton_steps: 0,
+            method: CareMethod::Schur,
         });
     }
     // Diagonal balancing of A, times the scalar that gives R̃ and Q̃ equal norms.
@@ -127,35 +152,109 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
         hcat(&[(-&q_s).as_ref(), (-a_s.transpose()).as_ref()]).as_ref(),
     ]);
     let diagnose = |fallback: CareFailure| imaginary_axis_diagnosis(ham.as_ref()).unwrap_or(fallback);
-    let mut schur = real_schur(ham.as_ref()).map_err(|e| diagnose(CareFailure::Schur(e)))?;
+    let scaled = Scaled {
+        a: a_s.as_ref(),
+        r: r_s.as_ref(),
+        q: q_s.as_ref(),
+        d: &d,
+    };
+    let schur = schur_subspace(ham.as_ref(), n)
+        .map_err(diagnose)
+        .and_then(|(x_s, basis)| finish(a, r, q, &scaled, x_s, basis, CareMethod::Schur).map_err(diagnose));
+    match schur {
+        Ok(solution) => Ok(solution),
+        Err(schur_failure) => sign_subspace(ham.as_ref(), n)
+            .and_then(|(x_s, basis)| finish(a, r, q, &scaled, x_s, basis, CareMethod::Sign))
+            .map_err(|_| schur_failure),
+    }
+}
+
+/// The scaled problem `Ã = D⁻¹ A D`, `R̃ = D⁻¹ R D⁻¹`, `Q̃ = D Q D` and the scaling `D`.
+struct Scaled<'a> {
+    a: MatRef<'a, f64>,
+    r: MatRef<'a, f64>,
+    q: MatRef<'a, f64>,
+    d: &'a [f64],
+}
+
+/// `X̃` of the scaled problem from the ordered real Schur form of its Hamiltonian, with the
+/// condition number of `U₁₁`.
+fn schur_subspace(ham: MatRef<'_, f64>, n: usize) -> Result<(Matrix, f64), CareFailure> {
+    let mut schur = real_schur(ham).map_err(CareFailure::Schur)?;
     let spectrum = schur.eigenvalues();
     if spectrum.iter().filter(|l| l.re < 0.0).count() != n {
-        return Err(nearest_to_axis(&spectrum, norm_fro(ham.as_ref())));
+        return Err(nearest_to_axis(&spectrum, norm_fro(ham)));
     }
-    reorder(&mut schur, |l| l.re < 0.0).map_err(|e| diagnose(CareFailure::Schur(e)))?;
+    reorder(&mut schur, |l| l.re < 0.0).map_err(CareFailure::Schur)?;
     let u11 = schur.q.as_ref().submatrix(0, 0, n, n);
     let u21 = schur.q.as_ref().submatrix(n, 0, n, n);
-    let sv = singular_values(u11).map_err(|e| diagnose(CareFailure::Schur(e)))?;
+    let sv = singular_values(u11).map_err(CareFailure::Schur)?;
     let basis_condition = sv[0] / sv[n - 1];
     if !(basis_condition < BASIS_LIMIT) {
-        return Err(diagnose(CareFailure::IllConditionedBasis {
+        return Err(CareFailure::IllConditionedBasis {
             condition: basis_condition,
-        }));
+        });
     }
     // X U₁₁ = U₂₁ with X symmetric: U₁₁ᵀ X = U₂₁ᵀ.
     let x_s = symmetric_part(u11.transpose().partial_piv_lu().solve(u21.transpose()).as_ref());
+    Ok((x_s, basis_condition))
+}
+
+/// `X̃` of the scaled problem from `S = sign(H)`: the least-squares solution of
+/// `[S₁₂; S₂₂ + I] X = −[S₁₁ + I; S₂₁]`, with the condition estimate of that basis (the ratio
+/// of the extreme diagonal entries of its QR factor).
+fn sign_subspace(ham: MatRef<'_, f64>, n: usize) -> Result<(Matrix, f64), CareFailure> {
+    let sign = matrix_sign(ham).ok_or(CareFailure::Schur(LtiError::NoConvergence {
+        routine: "matrix sign function",
+    }))?;
+    let s11 = sign.as_ref().submatrix(0, 0, n, n);
+    let s12 = sign.as_ref().submatrix(0, n, n, n);
+    let s21 = sign.as_ref().submatrix(n, 0, n, n);
+    let s22 = sign.as_ref().submatrix(n, n, n, n);
+    let lhs = vcat(&[s12, (s22 + eye(n)).as_ref()]);
+    let rhs = -vcat(&[(s11 + eye(n)).as_ref(), s21]);
+    let qr = lhs.as_ref().qr();
+    let r_diag: Vec<f64> = (0..n).map(|i| qr.R()[(i, i)].abs()).collect();
+    let basis_condition =
+        r_diag.iter().fold(0.0f64, |a, &v| a.max(v)) / r_diag.iter().fold(f64::INFINITY, |a, &v| a.min(v));
+    if !(basis_condition < BASIS_LIMIT) {
+        return Err(CareFailure::IllConditionedBasis {
+            condition: basis_condition,
+        });
+    }
+    let mut sol = rhs;
+    qr.solve_lstsq_in_place_with_conj(faer::Conj::No, sol.as_mut());
+    Ok((symmetric_part(sol.as_ref().subrows(0, n)), basis_condition))
+}
+
+/// Refines `X̃` by Newton steps, undoes the scaling and checks the solution on the user's
+/// `(A, R, Q)`: residual, stability of `A + RX` and its distance from the imaginary axis.
+fn finish(
+    a: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    scaled: &Scaled<'_>,
+    mut x_s: Matrix,
+    basis_condition: f64,
+    method: CareMethod,
+) -> Result<CareSolution, CareFailure> {
+    let n = a.nrows();
+    let d = scaled.d;
     let unscale = |x_s: &Matrix| Matrix::from_fn(n, n, |i, j| x_s[(i, j)] / (d[i] * d[j]));
     let mut x = unscale(&x_s);
     let mut residual = relative_residual(a, r, q, x.as_ref());
-    let mut refined = false;
-    if !(residual <= REFINE_ABOVE)
-        && let Some(x_s) = newton_step(a_s.as_ref(), r_s.as_ref(), q_s.as_ref(), x_s.as_ref())
-    {
-        let x_new = unscale(&x_s);
-        let res_new = relative_residual(a, r, q, x_new.as_ref());
-        if res_new < residual {
-            (x, residual, refined) = (x_new, res_new, true);
+    let mut newton_steps = 0;
+    while newton_steps < MAX_NEWTON_STEPS && !(residual <= REFINE_ABOVE) {
+        let Some(next_s) = newton_step(scaled.a, scaled.r, scaled.q, x_s.as_ref()) else {
+            break;
+        };
+        let next = unscale(&next_s);
+        let next_residual = relative_residual(a, r, q, next.as_ref());
+        if !(next_residual < residual) {
+            break;
         }
+        (x_s, x, residual) = (next_s, next, next_residual);
+        newton_steps += 1;
     }
     let a_cl = a + r * &x;
     let cl = eigenvalues(a_cl.as_ref()).map_err(|_| CareFailure::NotStabilising {
@@ -164,10 +263,10 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
     })?;
     let closed_loop_abscissa = cl.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
     if !(closed_loop_abscissa < 0.0) || !(residual < RESIDUAL_LIMIT) {
-        return Err(diagnose(CareFailure::NotStabilising {
+        return Err(CareFailure::NotStabilising {
             abscissa: closed_loop_abscissa,
             residual,
-        }));
+        });
     }
     // A closed-loop eigenvalue within rounding distance of the imaginary axis means the
     // stable/unstable split is not decidable in double precision: H ∉ dom(Ric) numerically.
@@ -197,7 +296,8 @@ pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Resul
         basis_condition,
         condition,
         closed_loop_abscissa,
-        refined,
+        newton_steps,
+        method,
     })
 }
 
@@ -231,6 +331,59 @@ fn newton_step(
     let schur = real_schur(a_cl.as_ref()).ok()?;
     let delta = lyapunov(&schur, symmetric_part(res.as_ref()).as_ref()).ok()?;
     Some(symmetric_part((x + delta).as_ref()))
+}
+
+/// Scaled Newton iteration for `sign(H)`; `None` when it does not converge.
+///
+/// It stops when the relative change falls below `1e-13 √m`, or when the change is already
+/// small (below 1e-6) and has stopped shrinking quadratically: then rounding, amplified by
+/// the conditioning of the sign function, is what is left, and the Riccati residual and the
+/// closed-loop check downstream judge the result.
+fn matrix_sign(h: MatRef<'_, f64>) -> Option<Matrix> {
+    let m = h.nrows();
+    let mut z = h.to_owned();
+    let mut previous = f64::INFINITY;
+    for it in 1..=MAX_SIGN_ITERATIONS {
+        let lu = z.as_ref().partial_piv_lu();
+        let log_det: f64 = (0..m).map(|i| lu.U()[(i, i)].abs().ln()).sum();
+        if !log_det.is_finite() {
+            return None;
+        }
+        let inv = lu.inverse();
+        // Determinant scaling while far from convergence; plain Newton near the end.
+        let c = if previous > 1e-2 {
+            (-log_det / m as f64).exp()
+        } else {
+            1.0
+        };
+        let (mut diff2, mut size2) = (0.0, 0.0);
+        for j in 0..m {
+            let (zj, ij) = (z.col_as_slice_mut(j), inv.col_as_slice(j));
+            for (zv, &iv) in zj.iter_mut().zip(ij) {
+                let next = 0.5 * (c * *zv + iv / c);
+                diff2 += (next - *zv) * (next - *zv);
+                size2 += next * next;
+                *zv = next;
+            }
+        }
+        let size = size2.sqrt();
+        let change = diff2.sqrt() / size;
+        if !size.is_finite() {
+            return None;
+        }
+        if change <= 1e-13 * (m as f64).sqrt() || (change <= 1e-6 && change > 0.5 * previous) {
+            return Some(z);
+        }
+        if it >= 24 && change > 1e-2 && change > 0.9 * previous {
+            // Scaled Newton reaches the quadratic phase in about log₂(1/δ) steps for
+            // eigenvalues at relative distance δ from the axis; still wandering (not shrinking)
+            // after 24 means eigenvalues on (or within 1e-7 of) the imaginary axis. Steady
+            // shrinking is the slow phase of very small eigenvalues: let it run.
+            return None;
+        }
+        previous = change;
+    }
+    None
 }
 
 /// Why a Hamiltonian whose spectrum `eig` does not split `n`/`n` across the imaginary axis

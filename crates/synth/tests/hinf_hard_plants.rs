@@ -661,4 +661,3 @@ fn exact_cancellation_zero_optimum() {
         1e-6 * scale
     );
 }
-

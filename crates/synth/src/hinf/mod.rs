@@ -268,12 +268,7 @@ impl User<'_> {
 /// rounding, as for a plant whose `w → z` the controller cancels exactly.
 pub fn plant_scale(p: &Partition, h2_norm: Option<f64>) -> Option<f64> {
     let p11 = StateSpace::new(p.a.clone(), p.b1.clone(), p.c1.clone(), p.d11.clone()).ok()?;
-    let fastest = p11
-        .poles()
-        .ok()?
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max);
+    let fastest = p11.poles().ok()?.iter().map(|l| l.norm()).fold(0.0, f64::max);
     let open_loop = p11.sigma_max(fastest).unwrap_or(0.0);
     let d11 = lti::linalg::sigma_max(p.d11.as_ref()).unwrap_or(0.0);
     let scale = h2_norm.unwrap_or(0.0).max(open_loop).max(d11);
