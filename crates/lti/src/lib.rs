@@ -8,6 +8,7 @@
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod blocks;
 pub mod discretize;
 mod error;
 pub mod hinf_norm;
