@@ -106,11 +106,19 @@ fn print_hinf(h: &HinfController) {
     }
     println!("iterations   {}", h.iterations);
     println!(
-        "certificate  closed-loop abscissa {:.4e}, ‖P⋆K‖∞ = {:.9e} ≤ γ (ratio {:.6}), bounded-real lemma at γ(1+1e-6) holds, order {}",
+        "certificate  closed-loop abscissa {:.4e}, ‖P⋆K‖∞ = {:.9e} ≤ γ (ratio {:.6}), bounded-real lemma at γ(1+1e-6) holds, order {}{}",
         c.closed_loop_abscissa,
         c.closed_loop_hinf_norm,
         c.norm_over_gamma,
-        h.controller.a.nrows()
+        h.controller.a.nrows(),
+        if c.closed_loop_blocks > 1 {
+            format!(
+                "; the closed loop is {} decoupled blocks, checked one by one",
+                c.closed_loop_blocks
+            )
+        } else {
+            String::new()
+        }
     );
     println!(
         "riccati      X: residual {:.1e}, condition {:.1e};  Y: residual {:.1e}, condition {:.1e};  ρ(XY)/γ² = {:.4}",
@@ -159,8 +167,8 @@ fn print_polytopic(p: &PolytopicController) {
 
 fn print_trace(h: &HinfController) {
     println!(
-        "{:>4}  {:>17}  {:>10}  {:>12}  {:>25}  why",
-        "step", "gamma", "verdict", "ρ(XY)/γ²", "bracket after"
+        "{:>4}  {:>5}  {:>17}  {:>10}  {:>12}  {:>25}  why",
+        "step", "block", "gamma", "verdict", "ρ(XY)/γ²", "bracket after"
     );
     for (i, t) in h.trace.iter().enumerate() {
         let verdict = if t.feasible {
@@ -176,8 +184,9 @@ fn print_trace(h: &HinfController) {
             (None, false) => String::new(),
         };
         println!(
-            "{:>4}  {:>17.10e}  {:>10}  {:>12}  [{:.4e}, {:.4e}]  {}",
+            "{:>4}  {:>5}  {:>17.10e}  {:>10}  {:>12}  [{:.4e}, {:.4e}]  {}",
             i + 1,
+            t.block + 1,
             t.gamma,
             verdict,
             t.coupling.map_or_else(|| "-".to_string(), |c| format!("{c:.6}")),

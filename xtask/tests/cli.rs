@@ -320,7 +320,7 @@ fn failed_assumptions_are_named() {
     let f = synth_fails(&text, "a3.ron");
     assert_contains(&f, &["A3"], "A3");
     assert!(
-        f.stderr.contains("2.000000e0") || f.stderr.contains("ω = 2"),
+        f.stderr.contains("2.000e0") || f.stderr.contains("ω = 2"),
         "A3 frequency:\n{}",
         f.stderr
     );
@@ -338,7 +338,7 @@ fn failed_assumptions_are_named() {
     let f = synth_fails(&text, "a4.ron");
     assert_contains(&f, &["A4"], "A4");
     assert!(
-        f.stderr.contains("2.000000e0") || f.stderr.contains("ω = 2"),
+        f.stderr.contains("2.000e0") || f.stderr.contains("ω = 2"),
         "A4 frequency:\n{}",
         f.stderr
     );
@@ -358,7 +358,7 @@ fn infeasible_gamma_range_fails() {
         f.stderr
     );
     assert!(
-        f.stderr.contains("5.000000e-1") || f.stderr.contains("0.5"),
+        f.stderr.contains("5.000e-1") || f.stderr.contains("0.5"),
         "{}",
         f.stderr
     );

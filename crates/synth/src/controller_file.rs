@@ -230,6 +230,10 @@ pub struct GammaTrace {
     pub bracket: (f64, f64),
     /// `ρ(X∞Y∞)/γ²` when both Riccati equations were solved.
     pub coupling: Option<f64>,
+    /// The decoupled block of the plant this level was tested on (0 when it was solved
+    /// whole).
+    #[serde(default)]
+    pub block: usize,
     /// Why it failed, or why the controller designed there was rejected.
     pub note: Option<String>,
 }

@@ -149,6 +149,7 @@ fn hinf_part(
                 feasible: s.verdict == Verdict::Feasible,
                 undecided: s.verdict == Verdict::Undecided,
                 bracket: s.bracket,
+                block: s.block,
                 coupling: s.coupling,
                 note: s
                     .infeasible

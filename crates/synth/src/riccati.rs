@@ -92,13 +92,16 @@ pub enum CareFailure {
     Schur(LtiError),
     /// The computed `X` does not make `A + R X` stable or leaves a large residual.
     #[error(
-        "the computed solution is not stabilising (abscissa of A + RX = {abscissa:.3e}) or inaccurate (relative residual {residual:.1e})"
+        "the computed solution is not stabilising (abscissa of A + RX = {abscissa:.3e}) or inaccurate (relative residual {residual:.1e}, stable-subspace basis condition {basis_condition:.1e})"
     )]
     NotStabilising {
         /// Spectral abscissa of `A + R X`.
         abscissa: f64,
         /// Relative residual.
         residual: f64,
+        /// Condition number of the stable-subspace basis that `X` was formed from (a large
+        /// one makes `X` inaccurate whatever the residual says).
+        basis_condition: f64,
     },
 }
 
@@ -260,12 +263,14 @@ fn finish(
     let cl = eigenvalues(a_cl.as_ref()).map_err(|_| CareFailure::NotStabilising {
         abscissa: f64::NAN,
         residual,
+        basis_condition,
     })?;
     let closed_loop_abscissa = cl.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
     if !(closed_loop_abscissa < 0.0) || !(residual < RESIDUAL_LIMIT) {
         return Err(CareFailure::NotStabilising {
             abscissa: closed_loop_abscissa,
             residual,
+            basis_condition,
         });
     }
     // A closed-loop eigenvalue within rounding distance of the imaginary axis means the
@@ -437,6 +442,7 @@ pub fn bounded_real(g: &lti::StateSpace, gamma: f64) -> Result<CareSolution, Car
     let not_above_d = || CareFailure::NotStabilising {
         abscissa: f64::NAN,
         residual: f64::INFINITY,
+        basis_condition: f64::NAN,
     };
     let r_inv = lti::linalg::solve("γ²I − DᵀD", r.as_ref(), eye(m).as_ref()).map_err(|_| not_above_d())?;
     if lti::linalg::symmetric_eigenvalues(r.as_ref())

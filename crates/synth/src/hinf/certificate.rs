@@ -46,6 +46,9 @@ pub struct Certificate {
     pub route: ControllerRoute,
     /// `max Re λ` of the closed loop `P ⋆ K` (must be negative).
     pub closed_loop_abscissa: f64,
+    /// Decoupled blocks the closed loop was checked in (its norm is the largest block's).
+    #[serde(default)]
+    pub closed_loop_blocks: usize,
     /// `‖P ⋆ K‖∞` by the level-set method (an attained value).
     pub closed_loop_hinf_norm: f64,
     /// Upper bound of `‖P ⋆ K‖∞` from the same computation.
@@ -84,18 +87,35 @@ pub struct Certificate {
 pub(crate) struct ClosedLoopCheck {
     /// `max Re λ` of `P ⋆ K` (negative).
     pub abscissa: f64,
-    /// `‖P ⋆ K‖∞` by the level-set method.
+    /// `‖P ⋆ K‖∞` by the level-set method (of the decoupled block where it is largest).
     pub norm: lti::HinfNorm,
     /// `norm / γ` (at most `1 + CERTIFICATE_SLACK`).
     pub ratio: f64,
-    /// The stabilising bounded-real solution at `γ (1 + CERTIFICATE_SLACK)`.
-    pub brl: crate::riccati::CareSolution,
+    /// The stabilising bounded-real solutions at `γ (1 + CERTIFICATE_SLACK)`: the largest
+    /// relative residual and spectral abscissa over the decoupled blocks.
+    pub brl: BoundedReal,
+    /// Decoupled blocks of the closed loop (1 when it does not decouple).
+    pub blocks: usize,
+}
+
+/// The bounded-real lemma's evidence, over the decoupled blocks of a closed loop.
+pub(crate) struct BoundedReal {
+    /// Largest relative residual of the bounded-real Riccati equations.
+    pub residual: f64,
+    /// Largest spectral abscissa of their closed-loop matrices (negative).
+    pub closed_loop_abscissa: f64,
 }
 
 /// The closed loop `P ⋆ K` checked by routes independent of the synthesis: its poles, its
 /// H∞ norm by the level-set method (an attained value, at most `γ (1 + slack)`), and, on a
 /// second thread, the bounded-real Riccati equation at `γ (1 + slack)` (a proof of the upper
 /// bound). Shared by the H∞ certificate and the polytopic vertex certificates.
+///
+/// A closed loop that is exactly the direct sum of decoupled blocks (its zero pattern,
+/// [`lti::blocks::decoupled_blocks`]; e.g. a block-diagonal controller on a block-diagonal
+/// plant) is checked block by block, bit-for-bit identical blocks once: its norm is the
+/// largest of the blocks' norms, and the bounded-real lemma holds for it exactly when it
+/// holds for every block.
 pub(crate) fn check_closed_loop(
     plant: &StateSpace,
     nmeas: usize,
@@ -112,29 +132,55 @@ pub(crate) fn check_closed_loop(
         ));
     }
     let level = gamma * (1.0 + CERTIFICATE_SLACK);
-    let (norm, brl) = rayon::join(
-        || hinf_norm(&closed, norm_options),
-        || crate::riccati::bounded_real(&closed, level),
-    );
-    let norm = norm.map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
-    let ratio = norm.value / gamma;
-    if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
-        return Err(format!(
-            "closed-loop H∞ norm {:.3e} exceeds γ = {gamma:.3e} by {:.1e} (relative; allowed {CERTIFICATE_SLACK:.0e})",
-            norm.value,
-            ratio - 1.0
-        ));
+    let blocks = lti::blocks::decoupled_blocks(&closed);
+    let mut parts: Vec<StateSpace> = Vec::with_capacity(blocks.len());
+    if blocks.len() > 1 {
+        for b in &blocks {
+            let part = lti::blocks::sub_system(&closed, b).map_err(|e| format!("closed-loop block: {e}"))?;
+            if !parts.iter().any(|p| lti::blocks::identical(p, &part)) {
+                parts.push(part);
+            }
+        }
+    } else {
+        parts.push(closed);
     }
-    let brl = brl.map_err(|e| {
-        format!(
-            "bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:.0e}) = {level:.3e} does not confirm ‖P ⋆ K‖∞ < {level:.3e}: {e}"
-        )
-    })?;
+    let mut worst: Option<lti::HinfNorm> = None;
+    let mut brl = BoundedReal {
+        residual: 0.0,
+        closed_loop_abscissa: f64::NEG_INFINITY,
+    };
+    for part in &parts {
+        let (norm, solution) = rayon::join(
+            || hinf_norm(part, norm_options),
+            || crate::riccati::bounded_real(part, level),
+        );
+        let norm = norm.map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
+        if worst.is_none_or(|w| norm.value > w.value) {
+            worst = Some(norm);
+        }
+        let ratio = norm.value / gamma;
+        if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
+            return Err(format!(
+                "closed-loop H∞ norm {:.3e} exceeds γ = {gamma:.3e} by {:.1e} (relative; allowed {CERTIFICATE_SLACK:.0e})",
+                norm.value,
+                ratio - 1.0
+            ));
+        }
+        let solution = solution.map_err(|e| {
+            format!(
+                "bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:.0e}) = {level:.3e} does not confirm ‖P ⋆ K‖∞ < {level:.3e}: {e}"
+            )
+        })?;
+        brl.residual = brl.residual.max(solution.residual);
+        brl.closed_loop_abscissa = brl.closed_loop_abscissa.max(solution.closed_loop_abscissa);
+    }
+    let norm = worst.ok_or_else(|| "closed loop has no blocks".to_string())?;
     Ok(ClosedLoopCheck {
         abscissa,
         norm,
-        ratio,
+        ratio: norm.value / gamma,
         brl,
+        blocks: blocks.len().max(1),
     })
 }
 
@@ -173,6 +219,7 @@ pub(crate) fn certify(
         norm,
         ratio,
         brl,
+        blocks,
     } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options)?;
     Ok(Certificate {
         gamma,
@@ -182,6 +229,7 @@ pub(crate) fn certify(
         gamma_opt_is_zero: bracket.gamma_opt_is_zero,
         route,
         closed_loop_abscissa: abscissa,
+        closed_loop_blocks: blocks,
         closed_loop_hinf_norm: norm.value,
         closed_loop_hinf_norm_upper: norm.upper,
         peak_frequency: norm.peak_frequency,

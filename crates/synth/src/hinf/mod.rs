@@ -74,6 +74,8 @@ pub struct GammaStep {
     pub bracket: (f64, f64),
     /// For the delivery steps: why the controller at this γ was rejected, if it was.
     pub rejected: Option<String>,
+    /// The decoupled block this level was tested on (0 when the plant is solved whole).
+    pub block: usize,
 }
 
 /// A certified H∞ controller.
@@ -107,6 +109,13 @@ const FALLBACK_START: f64 = 10.0;
 
 /// Synthesises a certified H∞ controller for `P` with `nmeas` measurements and `ncon`
 /// controls (the last ones), like `hinfsyn(P, nmeas, ncon)`.
+///
+/// A plant that is exactly the direct sum of decoupled generalized plants
+/// ([`lti::blocks::plant_blocks`], found from the zero pattern, e.g. two identical joints
+/// with diagonal weights) is solved block by block, identical blocks once: γ_opt is the
+/// largest of the blocks' and the controller is block diagonal. The certificate is computed
+/// on the whole plant all the same. Where the block route does not deliver, the whole plant
+/// is solved.
 pub fn synthesize(
     plant: &StateSpace,
     nmeas: usize,
@@ -115,30 +124,116 @@ pub fn synthesize(
 ) -> Result<HinfDesign, HinfError> {
     lti::linalg::use_sequential_linear_algebra();
     validate(options)?;
-    let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
-        detail: e.to_string(),
-    })?;
-    let balanced = scaling::balance_states(&partition);
-    assumptions::check_a1(&balanced.plant)?;
-    let normalized = normalize::normalize(&balanced.plant)?;
-    assumptions::check_a3_a4(&normalized.plant)?;
-    let np = &normalized.plant;
-    let user = User { plant, nmeas, ncon };
+    if let Some(blocks) = lti::blocks::plant_blocks(plant, nmeas, ncon)
+        && let Some(design) = synthesize_blocks(plant, nmeas, ncon, &blocks, options)?
+    {
+        return Ok(design);
+    }
+    synthesize_whole(&Prepared::new(plant, nmeas, ncon)?, options)
+}
 
-    let h2 = h2::h2(np).ok().and_then(|h| {
-        let norm = user.norm_of(&h.controller, &normalized)?;
-        Some((h, norm))
-    });
-    let h2_norm = h2.as_ref().map(|(_, n)| n.upper);
-    let scale = plant_scale(&partition, h2_norm);
+/// A generalized plant made ready for the γ search: partitioned, balanced, normalised, with
+/// its assumptions checked, its H2 solution and its scale.
+struct Prepared<'a> {
+    plant: &'a StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    normalized: Normalized,
+    /// The H2 solution and its controller's closed-loop norm.
+    h2: Option<(h2::H2, lti::HinfNorm)>,
+    scale: Option<f64>,
+    /// Which decoupled block this is (0 for a whole plant).
+    block: usize,
+}
+
+impl<'a> Prepared<'a> {
+    fn new(plant: &'a StateSpace, nmeas: usize, ncon: usize) -> Result<Self, HinfError> {
+        let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
+            detail: e.to_string(),
+        })?;
+        let balanced = scaling::balance_states(&partition);
+        assumptions::check_a1(&balanced.plant)?;
+        let normalized = normalize::normalize(&balanced.plant)?;
+        assumptions::check_a3_a4(&normalized.plant)?;
+        let mut prepared = Self {
+            plant,
+            nmeas,
+            ncon,
+            normalized,
+            h2: None,
+            scale: None,
+            block: 0,
+        };
+        prepared.h2 = h2::h2(&prepared.normalized.plant).ok().and_then(|h| {
+            let norm = prepared.norm_of(&h.controller)?;
+            Some((h, norm))
+        });
+        prepared.scale = plant_scale(&partition, prepared.h2_norm());
+        Ok(prepared)
+    }
+
+    /// The H2 controller's certified closed-loop norm.
+    fn h2_norm(&self) -> Option<f64> {
+        self.h2.as_ref().map(|(_, n)| n.upper)
+    }
+
+    /// `‖P ⋆ K‖∞` of a controller of the normalised plant, when it stabilises `P`.
+    fn norm_of(&self, k: &StateSpace) -> Option<lti::HinfNorm> {
+        let k = central::to_user_coordinates(k, &self.normalized).ok()?;
+        let closed = lft_lower(self.plant, &k, self.nmeas, self.ncon).ok()?;
+        hinf_norm(&closed, HinfNormOptions::default()).ok()
+    }
+
+    /// The γ search on this plant, its levels recorded with this block's index.
+    fn search(
+        &self,
+        options: &HinfOptions,
+        steps: &mut Vec<GammaStep>,
+    ) -> Result<Result<Bracketed, String>, HinfError> {
+        let first = steps.len();
+        let search = search_gamma_opt(
+            &self.normalized.plant,
+            options,
+            self.h2.as_ref().map(|(h, n)| (&h.pair, n.upper)),
+            self.scale,
+            steps,
+        );
+        for s in &mut steps[first..] {
+            s.block = self.block;
+        }
+        search
+    }
+
+    /// The central controller at γ in the user's signals, with the Riccati pair it was built
+    /// from; `Err` says why there is none.
+    fn central_at(
+        &self,
+        gamma: f64,
+        steps: &mut Vec<GammaStep>,
+    ) -> Result<(StateSpace, RiccatiPair), String> {
+        let pair = test_level(&self.normalized.plant, gamma, self.h2_norm(), steps);
+        if let Some(s) = steps.last_mut() {
+            s.block = self.block;
+        }
+        let pair = pair.map_err(|e| e.to_string())?;
+        central::central_controller(&self.normalized.plant, &pair)
+            .and_then(|k| central::to_user_coordinates(&k, &self.normalized))
+            .map(|k| (k, pair))
+            .map_err(|e| e.to_string())
+    }
+}
+
+/// The γ of the `k`-th delivery attempt: `γ_opt (1 + backoff · 2ᵏ)`.
+fn delivery_level(gamma_opt: f64, options: &HinfOptions, k: u32) -> f64 {
+    gamma_opt * (1.0 + options.gamma_backoff * f64::from(1u32 << k.min(30)))
+}
+
+/// Synthesis on the whole plant (see [`synthesize`]).
+fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesign, HinfError> {
+    let (plant, nmeas, ncon) = (p.plant, p.nmeas, p.ncon);
+    let h2_norm = p.h2_norm();
     let mut steps = Vec::new();
-    let search = search_gamma_opt(
-        np,
-        options,
-        h2.as_ref().map(|(h, n)| (&h.pair, n.upper)),
-        scale,
-        &mut steps,
-    )?;
+    let search = p.search(options, &mut steps)?;
 
     let mut last = match &search {
         Ok(_) => String::new(),
@@ -147,18 +242,8 @@ pub fn synthesize(
     if let Ok(bracketed) = &search {
         let gamma_opt = bracketed.gamma_opt;
         for k in 0..=options.max_raises {
-            let gamma = gamma_opt * (1.0 + options.gamma_backoff * f64::from(1u32 << k.min(30)));
-            let pair = match test_level(np, gamma, h2_norm, &mut steps) {
-                Ok(p) => p,
-                Err(e) => {
-                    last = e.to_string();
-                    continue;
-                }
-            };
-            let candidate = central::central_controller(np, &pair)
-                .and_then(|k| central::to_user_coordinates(&k, &normalized))
-                .map_err(|e| e.to_string());
-            let checked = candidate.and_then(|k| {
+            let gamma = delivery_level(gamma_opt, options, k);
+            let checked = p.central_at(gamma, &mut steps).and_then(|(k, pair)| {
                 certify(
                     plant,
                     nmeas,
@@ -193,10 +278,10 @@ pub fn synthesize(
         }
     }
     // No central controller: the H2 controller, certified at its own norm.
-    if let Some((h, norm)) = &h2
-        && let Ok(k) = central::to_user_coordinates(&h.controller, &normalized)
+    if let Some((h, norm)) = &p.h2
+        && let Ok(k) = central::to_user_coordinates(&h.controller, &p.normalized)
     {
-        let floor = scale.map_or(0.0, |s| s * GAMMA_FLOOR_REL);
+        let floor = p.scale.map_or(0.0, |s| s * GAMMA_FLOOR_REL);
         let gamma = norm.value.max(floor) * (1.0 + options.gamma_backoff);
         let fallback = Bracketed {
             gamma_opt: search.as_ref().map_or(gamma, |b| b.gamma_opt),
@@ -244,20 +329,117 @@ pub fn synthesize(
     }
 }
 
-/// The user's plant and partition.
-struct User<'a> {
-    plant: &'a StateSpace,
+/// Synthesis block by block (see [`synthesize`]); `Ok(None)` when the block route does not
+/// deliver and the whole plant should be solved instead.
+fn synthesize_blocks(
+    plant: &StateSpace,
     nmeas: usize,
     ncon: usize,
-}
-
-impl User<'_> {
-    /// `‖P ⋆ K‖∞` of a controller of the normalised plant, when it stabilises `P`.
-    fn norm_of(&self, k: &StateSpace, normalized: &Normalized) -> Option<lti::HinfNorm> {
-        let k = central::to_user_coordinates(k, normalized).ok()?;
-        let closed = lft_lower(self.plant, &k, self.nmeas, self.ncon).ok()?;
-        hinf_norm(&closed, HinfNormOptions::default()).ok()
+    blocks: &[lti::blocks::PlantBlock],
+    options: &HinfOptions,
+) -> Result<Option<HinfDesign>, HinfError> {
+    // One representative per class of identical blocks.
+    let mut representative: Vec<usize> = Vec::with_capacity(blocks.len());
+    for (i, b) in blocks.iter().enumerate() {
+        let same = (0..i).find(|&j| {
+            representative[j] == j
+                && blocks[j].nmeas == b.nmeas
+                && blocks[j].ncon == b.ncon
+                && lti::blocks::identical(&blocks[j].plant, &b.plant)
+        });
+        representative.push(same.unwrap_or(i));
     }
+    let mut prepared = Vec::new();
+    for (i, b) in blocks.iter().enumerate() {
+        if representative[i] == i {
+            let mut p = Prepared::new(&b.plant, b.nmeas, b.ncon)?;
+            p.block = i;
+            prepared.push(p);
+        }
+    }
+    let mut steps = Vec::new();
+    let mut searched = Vec::with_capacity(prepared.len());
+    for p in &prepared {
+        match p.search(options, &mut steps)? {
+            Ok(b) => searched.push(b),
+            Err(_) => return Ok(None),
+        }
+    }
+    // γ_opt of a direct sum is the largest of its blocks'; so is the best lower bound.
+    let argmax = |key: &dyn Fn(&Bracketed) -> f64| {
+        (0..searched.len())
+            .max_by(|&i, &j| key(&searched[i]).total_cmp(&key(&searched[j])))
+            .unwrap_or(0)
+    };
+    let worst = argmax(&|b| b.gamma_opt);
+    let lower = argmax(&|b| b.gamma_lower);
+    let bracketed = Bracketed {
+        gamma_opt: searched[worst].gamma_opt,
+        gamma_lower: searched[lower].gamma_lower,
+        gamma_lower_reason: format!(
+            "{} (decoupled block {} of {})",
+            searched[lower].gamma_lower_reason,
+            prepared[lower].block + 1,
+            blocks.len()
+        ),
+        gamma_opt_is_zero: searched.iter().all(|b| b.gamma_opt_is_zero),
+    };
+    let h2_norm = prepared
+        .iter()
+        .map(Prepared::h2_norm)
+        .try_fold(0.0f64, |m, n| n.map(|n| m.max(n)));
+    let gamma_opt = bracketed.gamma_opt;
+    for k in 0..=options.max_raises {
+        let gamma = delivery_level(gamma_opt, options, k);
+        let mut controllers = Vec::with_capacity(prepared.len());
+        for p in &prepared {
+            match p.central_at(gamma, &mut steps) {
+                Ok(c) => controllers.push(c),
+                Err(_) => break,
+            }
+        }
+        if controllers.len() < prepared.len() {
+            continue;
+        }
+        let per_block: Vec<StateSpace> = representative
+            .iter()
+            .map(|&r| {
+                let d = prepared.iter().position(|p| p.block == r).unwrap_or(0);
+                controllers[d].0.clone()
+            })
+            .collect();
+        let Ok(controller) = lti::blocks::assemble_controller(blocks, &per_block, nmeas, ncon) else {
+            return Ok(None);
+        };
+        match certify(
+            plant,
+            nmeas,
+            ncon,
+            &controller,
+            gamma,
+            &controllers[worst].1,
+            ControllerRoute::Central,
+            &bracketed,
+            options.norm_rel_tol,
+        ) {
+            Ok(certificate) => {
+                return Ok(Some(HinfDesign {
+                    controller,
+                    gamma,
+                    gamma_opt,
+                    h2_norm,
+                    steps,
+                    certificate,
+                }));
+            }
+            Err(reason) => {
+                if let Some(step) = steps.last_mut() {
+                    step.rejected = Some(reason);
+                }
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// The plant's scale, which sets the floor below which γ_opt counts as 0: the larger of the
@@ -364,10 +546,12 @@ fn search_gamma_opt(
                 }));
             }
             Next::NoFeasibleLevel { highest } => {
-                let why = steps
-                    .last()
-                    .and_then(|s| s.infeasible.as_ref())
-                    .map_or_else(|| "no level tested".to_string(), infeasible_hint);
+                let last = steps.last().and_then(|s| s.infeasible.as_ref());
+                let why = match last {
+                    None => "no level tested".to_string(),
+                    Some(e) if can_go_up => infeasible_hint(e),
+                    Some(e) => e.to_string(),
+                };
                 if !can_go_up {
                     return Err(HinfError::Infeasible {
                         gamma_max: highest,
@@ -415,6 +599,7 @@ fn test_level(
         coupling,
         bracket,
         rejected: None,
+        block: 0,
     });
     r
 }

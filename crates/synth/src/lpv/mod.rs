@@ -953,6 +953,7 @@ fn certify_vertex(
         norm,
         ratio,
         brl,
+        ..
     } = crate::hinf::check_closed_loop(plant, nmeas, ncon, controller, gamma, HinfNormOptions::default())?;
     let common = reconstruct::bounded_real_margin(scaled_part, scaled_controller, x_cl, gamma_scaled)
         .map_err(|e| e.to_string())?;
