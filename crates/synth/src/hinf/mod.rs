@@ -103,6 +103,10 @@ const MAX_LEVELS: usize = 200;
 /// level strictly above a norm that a controller attains is feasible.
 const H2_START_MARGIN: f64 = 1e-6;
 
+/// Relative tolerance of the H2 controller's closed-loop norm: only its upper bound is used
+/// (as the first level and as a level proven feasible), so it need not be tight.
+const H2_NORM_REL_TOL: f64 = 1e-3;
+
 /// First level without an H2 bound or a `gamma_range`, as a multiple of
 /// `max(D11 bound, 0.1)`; the search goes up from there.
 const FALLBACK_START: f64 = 10.0;
@@ -181,7 +185,11 @@ impl<'a> Prepared<'a> {
     fn norm_of(&self, k: &StateSpace) -> Option<lti::HinfNorm> {
         let k = central::to_user_coordinates(k, &self.normalized).ok()?;
         let closed = lft_lower(self.plant, &k, self.nmeas, self.ncon).ok()?;
-        hinf_norm(&closed, HinfNormOptions::default()).ok()
+        let options = HinfNormOptions {
+            rel_tol: H2_NORM_REL_TOL,
+            ..Default::default()
+        };
+        hinf_norm(&closed, options).ok()
     }
 
     /// The γ search on this plant, its levels recorded with this block's index.
@@ -330,7 +338,7 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
 }
 
 /// Synthesis block by block (see [`synthesize`]); `Ok(None)` when the block route does not
-/// deliver and the whole plant should be solved instead.
+/// deliver (or a block fails an assumption) and the whole plant should be solved instead.
 fn synthesize_blocks(
     plant: &StateSpace,
     nmeas: usize,
@@ -352,7 +360,10 @@ fn synthesize_blocks(
     let mut prepared = Vec::new();
     for (i, b) in blocks.iter().enumerate() {
         if representative[i] == i {
-            let mut p = Prepared::new(&b.plant, b.nmeas, b.ncon)?;
+            // A block that fails an assumption: the whole plant says which, in its own signals.
+            let Ok(mut p) = Prepared::new(&b.plant, b.nmeas, b.ncon) else {
+                return Ok(None);
+            };
             p.block = i;
             prepared.push(p);
         }
