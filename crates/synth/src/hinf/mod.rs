@@ -133,7 +133,17 @@ pub fn synthesize(
     {
         return Ok(design);
     }
-    synthesize_whole(&Prepared::new(plant, nmeas, ncon)?, options)
+    // Balanced coordinates first; the user's own where they do not deliver (measured: on the
+    // vertex plants of the paper's LPV weights (49), balancing moves the near-integrator
+    // clusters of the Hamiltonians so that 9 of 16 vertex syntheses fail, against 5 without).
+    let balanced = synthesize_whole(&Prepared::new(plant, nmeas, ncon, true)?, options);
+    match balanced {
+        Ok(design) => Ok(design),
+        Err(
+            e @ (HinfError::Infeasible { .. } | HinfError::Certificate { .. } | HinfError::Numerical { .. }),
+        ) => synthesize_whole(&Prepared::new(plant, nmeas, ncon, false)?, options).map_err(|_| e),
+        Err(e) => Err(e),
+    }
 }
 
 /// A generalized plant made ready for the γ search: partitioned, balanced, normalised, with
@@ -151,13 +161,16 @@ struct Prepared<'a> {
 }
 
 impl<'a> Prepared<'a> {
-    fn new(plant: &'a StateSpace, nmeas: usize, ncon: usize) -> Result<Self, HinfError> {
+    /// Prepares `plant`, in balanced state coordinates or (`balance = false`) in the user's.
+    /// A1 is always tested on the balanced plant, where the Hautus tests are best scaled.
+    fn new(plant: &'a StateSpace, nmeas: usize, ncon: usize, balance: bool) -> Result<Self, HinfError> {
         let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
             detail: e.to_string(),
         })?;
         let balanced = scaling::balance_states(&partition);
         assumptions::check_a1(&balanced.plant)?;
-        let normalized = normalize::normalize(&balanced.plant)?;
+        let coordinates = if balance { &balanced.plant } else { &partition };
+        let normalized = normalize::normalize(coordinates)?;
         assumptions::check_a3_a4(&normalized.plant)?;
         let mut prepared = Self {
             plant,
@@ -361,7 +374,7 @@ fn synthesize_blocks(
     for (i, b) in blocks.iter().enumerate() {
         if representative[i] == i {
             // A block that fails an assumption: the whole plant says which, in its own signals.
-            let Ok(mut p) = Prepared::new(&b.plant, b.nmeas, b.ncon) else {
+            let Ok(mut p) = Prepared::new(&b.plant, b.nmeas, b.ncon, true) else {
                 return Ok(None);
             };
             p.block = i;

@@ -117,11 +117,14 @@ pub fn d11_bound(p: &Partition) -> f64 {
 
 /// Relative tolerance on the semidefiniteness of `X∞`, `Y∞`.
 const PSD_TOL: f64 = 1e-9;
+/// Relative margin above the D11 bound below which a level counts as not above it: `R` and
+/// `R̃` are singular there to rounding.
+const D11_MARGIN: f64 = 1e-12;
 
 /// Runs the feasibility test at γ on the normalised plant.
 pub fn riccati_pair(p: &Partition, gamma: f64) -> Result<RiccatiPair, Infeasible> {
     let bound = d11_bound(p);
-    if !(gamma > bound * (1.0 + 1e-12)) {
+    if !(gamma > bound * (1.0 + D11_MARGIN)) {
         return Err(Infeasible::BelowD11Bound { bound });
     }
     let (nz, nw) = (p.nz(), p.nw());
