@@ -1,5 +1,6 @@
 //! γ_opt to 1e-6 plus a certified controller for the paper's 14-state MB-PD/H∞ plant
-//! (target: under 5 ms on the 2-core reference machine; SB10AD takes about 400 ms).
+//! (target: 2 ms on the 2-core reference machine, 20× SLICOT SB10AD's 45.7 ms with its
+//! bisection from γ = 1e8; 11–14 ms measured on 2026-12-16).
 
 use std::path::Path;
 

@@ -520,7 +520,7 @@ fn search_gamma_opt(
             true,
         ),
     };
-    if lower.0 >= start {
+    if !can_go_up && lower.0 >= start {
         // A user range entirely below a rigorous lower bound.
         return Err(HinfError::Infeasible {
             gamma_max: start,
