@@ -104,21 +104,18 @@ fn designs_to_controllers_to_report() {
     let reports = tmp.path().join("reports");
     let setup = Setup::new(Scenario::load(&scenario).unwrap()).unwrap();
 
+    // The study reads controller files; it does not synthesise missing ones.
+    let err = sim::study::controllers(&setup, &controllers_dir).unwrap_err();
+    assert!(err.to_string().contains("no controller file"), "{err}");
+    for reference in &setup.scenario.file.designs {
+        let design = formats::Design::load(&setup.scenario.resolve(reference)).unwrap();
+        let file = synth::pipeline::synthesize_design(&design).unwrap();
+        file.write(&controllers_dir).unwrap();
+    }
     let controllers = sim::study::controllers(&setup, &controllers_dir).unwrap();
-    assert!(
-        controllers
-            .iter()
-            .all(|c| c.synthesised && c.controller_path.exists())
-    );
+    assert!(controllers.iter().all(|c| c.controller_path.exists()));
     let names: Vec<&str> = controllers.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf"]);
-    // Up to date now: a second look synthesises nothing.
-    assert!(
-        sim::study::controllers(&setup, &controllers_dir)
-            .unwrap()
-            .iter()
-            .all(|c| !c.synthesised)
-    );
 
     // The ideal MB-PD run needs exactly the nominal torque and tracks but for the hold error
     // (about 2e-5 rad at 20 kHz on this fast 10 s motion).

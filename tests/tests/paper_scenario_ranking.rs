@@ -9,10 +9,10 @@
 
 use std::path::{Path, PathBuf};
 
+use formats::Design;
 use sim::metrics::Metrics;
 use sim::run::{RunOptions, Setup};
 use sim::scenario::Scenario;
-use synth::design::Design;
 
 fn designs() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../designs")
@@ -25,7 +25,7 @@ fn errors_rank_as_in_the_paper_and_ideal_lpv_tracks() {
         let design = Design::load(&designs().join(format!("{name}.ron"))).unwrap();
         synth::pipeline::synthesize_design(&design).unwrap()
     };
-    let rms = |name: &str, file: &synth::controller_file::ControllerFile, ideal: bool| {
+    let rms = |name: &str, file: &formats::ControllerFile, ideal: bool| {
         let options = RunOptions {
             ideal,
             ..RunOptions::default()

@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use ffsms::nalgebra::Vector4;
 use ffsms::{QuasiLpv, ReducedModel};
+use formats::PlantDescription;
 use sim::scenario::{AngularMomentum, Scenario};
-use synth::physical::PlantDescription;
 use synth::psm::{Order, Psm, PsmOptions, Scaling, ffsms_affine_basis, sample_scheduling};
 
 fn designs() -> PathBuf {

@@ -2,9 +2,11 @@
 //! scenario's designs.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
+use formats::Design;
+use formats::cache::current_controller;
 use indicatif::{ProgressBar, ProgressStyle};
 use sim::report;
 use sim::run::Setup;
@@ -33,21 +35,56 @@ pub struct Args {
     quiet: bool,
 }
 
+/// The design files the scenario lists, resolved.
+fn scenario_designs(setup: &Setup) -> Vec<PathBuf> {
+    let scenario = &setup.scenario;
+    scenario
+        .file
+        .designs
+        .iter()
+        .map(|d| scenario.resolve(d))
+        .collect()
+}
+
+/// Synthesises (and writes into `dir`) every design whose controller file is missing, of
+/// another format, unreadable, or written for another design hash or toolchain; returns the
+/// design files it synthesised.
+fn bring_up_to_date(designs: &[PathBuf], dir: &Path, spinner: &ProgressBar) -> anyhow::Result<Vec<PathBuf>> {
+    let mut synthesised = Vec::new();
+    for path in designs {
+        let design = Design::load(path)?;
+        let (_, found) = current_controller(&design, dir)?;
+        if let Err(stale) = found {
+            let name = &design.file.name;
+            spinner.set_message(format!("synthesising {name} ({stale})"));
+            let step = |s: &str| spinner.set_message(format!("synthesising {name}: {s}"));
+            let file = synth::pipeline::synthesize_design_reporting(&design, &step)?;
+            file.write(dir)?;
+            synthesised.push(path.clone());
+        }
+    }
+    Ok(synthesised)
+}
+
 /// Synthesises what is stale, simulates, prints the tables and writes the report.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
     let spinner = crate::step_spinner(args.quiet);
     spinner.set_message("checking the controller files");
-    let progress = |step: &str| spinner.set_message(step.to_string());
-    let controllers = sim::study::controllers_reporting(&setup, &args.controllers, &progress);
+    let synthesised = bring_up_to_date(&scenario_designs(&setup), &args.controllers, &spinner);
     spinner.finish_and_clear();
-    let controllers = controllers.with_context(|| {
+    let synthesised = synthesised.with_context(|| {
         format!(
             "bringing the controllers in {} up to date",
             args.controllers.display()
         )
     })?;
+    let mut controllers = sim::study::controllers(&setup, &args.controllers)
+        .with_context(|| format!("reading the controllers in {}", args.controllers.display()))?;
+    for c in &mut controllers {
+        c.synthesised = synthesised.contains(&c.design_path);
+    }
     let chatty = !args.quiet && !args.json;
     if chatty {
         for c in controllers.iter().filter(|c| c.synthesised) {

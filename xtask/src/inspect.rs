@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use formats::controller_file::{ControllerFile, PartitionedPlant, Realization};
 use serde_json::{Value, json};
-use synth::controller_file::{ControllerFile, PartitionedPlant, Realization};
 
 /// Export formats of a realization.
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -70,7 +70,7 @@ fn to_json(file: &ControllerFile) -> Value {
         "name": file.name,
         "kind": file.controller.kind_name(),
         "design_hash": file.design_hash,
-        "toolchain_version": file.toolchain_version,
+        "toolchain": file.toolchain,
         "synthesis_time_s": file.synthesis_time_s,
     });
     if let Some(m) = file.controller.mbpd() {
@@ -115,7 +115,7 @@ fn to_json(file: &ControllerFile) -> Value {
         );
         v["certificate"] = serde_json::to_value(&p.certificate).unwrap_or(Value::Null);
     }
-    if let synth::controller_file::ControllerKind::LpvHinf(l) = &file.controller {
+    if let formats::ControllerKind::LpvHinf(l) = &file.controller {
         v["psm"] = serde_json::to_value(&l.psm).unwrap_or(Value::Null);
         v["vertex_theta"] = json!(l.vertex_theta);
         v["model"] = serde_json::to_value(&l.model).unwrap_or(Value::Null);
@@ -135,7 +135,13 @@ fn print_summary(file: &ControllerFile) {
     println!("name         {}", file.name);
     println!("kind         {}", file.controller.kind_name());
     println!("design hash  {}", file.design_hash);
-    println!("toolchain    {}", file.toolchain_version);
+    let t = &file.toolchain;
+    println!(
+        "toolchain    {} ({}, {})",
+        t.version,
+        t.commit.as_deref().unwrap_or("commit unknown"),
+        t.rustc
+    );
     if let Some(m) = file.controller.mbpd() {
         let d = &m.design;
         println!("K_P, K_D     {:?}, {:?}", d.kp, d.kd);
@@ -278,7 +284,7 @@ fn export(args: &Args, file: &ControllerFile, format: Export) -> anyhow::Result<
 
 /// `A = …; B = …; C = …; D = …;` for one realization, with its reshapes.
 fn octave_matrices(r: &Realization) -> String {
-    let mat = |m: &synth::matrix_rows::MatrixRows, cols: usize| -> String {
+    let mat = |m: &formats::MatrixRows, cols: usize| -> String {
         if m.nrows() == 0 {
             return format!("zeros(0, {cols})");
         }
@@ -334,13 +340,13 @@ fn octave_vertices(name: &str, rs: &[&Realization]) -> String {
 /// Whether a file is a controller file (it carries the format tag) rather than a design.
 fn is_controller_file(path: &std::path::Path) -> anyhow::Result<bool> {
     let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    Ok(synth::design::locate_field(&text, "format").is_some())
+    Ok(formats::ron_text::locate_field(&text, "format").is_some())
 }
 
 /// Shows a design file: its kind and, for MB-PD/H∞ designs, each weight's realization and
 /// gains at DC, at `--frequency` and at high frequency.
 fn inspect_design(args: &Args) -> anyhow::Result<()> {
-    use synth::design::{Design, PlantSpec};
+    use formats::{Design, PlantSpec};
     let design = Design::load(&args.file)?;
     println!("design       {}", design.file.name);
     let (kind, physical, weights) = match &design.file.plant {
@@ -359,7 +365,7 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
         }
     };
     println!("kind         {kind}");
-    let model = synth::physical::PlantDescription::load_for_design(&design.path, physical)?;
+    let model = formats::PlantDescription::load_for_design(&design.path, physical)?;
     let weights = weights
         .check(model.joints())
         .with_context(|| format!("weights of {}", args.file.display()))?;

@@ -53,7 +53,6 @@ enum Command {
 
 fn main() -> ExitCode {
     restore_default_sigpipe();
-    faer::set_global_parallelism(faer::Par::Seq);
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Synth(args) => synth_cmd::run(args),
@@ -66,25 +65,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", error_chain(&e));
+            eprintln!("error: {e:#}");
             ExitCode::FAILURE
         }
     }
-}
-
-/// The error and its causes, `outer: cause: …`, skipping a cause whose text the message already
-/// contains: the `SynthError` messages embed their `source` (which thiserror also reports as
-/// the source), so `{e:#}` printed it twice.
-fn error_chain(e: &anyhow::Error) -> String {
-    let mut text = e.to_string();
-    for cause in e.chain().skip(1) {
-        let cause = cause.to_string();
-        if !text.contains(&cause) {
-            text.push_str(": ");
-            text.push_str(&cause);
-        }
-    }
-    text
 }
 
 /// Lets a closed pipe (`cargo xtask inspect … | head`) end the process quietly, as for any

@@ -3,10 +3,10 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use formats::ControllerFile;
 use sim::metrics::Metrics;
 use sim::run::{RunOptions, Setup};
 use sim::scenario::Scenario;
-use synth::controller_file::ControllerFile;
 
 /// Arguments of `simulate`.
 #[derive(clap::Args)]

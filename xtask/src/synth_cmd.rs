@@ -3,8 +3,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use synth::controller_file::{HinfController, MbPdController, PolytopicController};
-use synth::design::Design;
+use formats::Design;
+use formats::controller_file::{HinfController, MbPdController, PolytopicController};
 
 /// Arguments of `synth`.
 #[derive(clap::Args)]

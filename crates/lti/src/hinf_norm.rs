@@ -61,7 +61,6 @@ pub struct HinfNorm {
 
 /// H∞ norm of a stable system; an unstable system is an error ([`LtiError::Unstable`]).
 pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, LtiError> {
-    crate::linalg::use_sequential_linear_algebra();
     let poles = g.poles()?;
     let abscissa = poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
     if abscissa >= 0.0 {

@@ -5,6 +5,7 @@
 //! closed loops (series, parallel, feedback, lower LFT `P ⋆ K`), frequency responses, the
 //! spectral abscissa and the H∞ norm by the level-set (Bruinsma–Steinbuch) method.
 
+#![warn(missing_docs)]
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
@@ -14,11 +15,13 @@ mod error;
 pub mod hinf_norm;
 pub mod interconnect;
 pub mod linalg;
+mod partitioned;
 pub mod rational;
 mod state_space;
 
 pub use error::LtiError;
 pub use hinf_norm::{HinfNorm, HinfNormOptions, hinf_norm};
+pub use partitioned::Partitioned;
 pub use rational::{Rational, RationalError};
 pub use state_space::StateSpace;
 

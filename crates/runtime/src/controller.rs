@@ -11,7 +11,7 @@ use crate::nominal::JOINTS;
 /// How the continuous controller is turned into a discrete one at the control period T.
 ///
 /// The paper's MB-PD/H∞ controller has poles out to about −216 rad/s while the loop it
-/// shapes lives near 0.045 rad/s (NUMERICS.md). Both methods map every stable pole inside
+/// shapes lives near 0.045 rad/s. Both methods map every stable pole inside
 /// the unit circle at any T, so both stay stable at the simulator's 100–1000 Hz; they differ
 /// in accuracy:
 ///

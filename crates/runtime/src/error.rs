@@ -57,7 +57,7 @@ pub enum RuntimeError {
         found_outputs: usize,
     },
     /// The sample period is invalid, or the discretisation failed.
-    #[error("discretisation: {0}")]
+    #[error("discretisation")]
     Discretisation(#[from] DiscretizeError),
     /// The continuous controller is stable, but its discretisation is not.
     #[error(

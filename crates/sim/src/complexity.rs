@@ -1,10 +1,10 @@
 //! Design complexity as numbers (the first criterion of Table IV): tuning parameters of the
 //! design file, LMIs solved, controller order and number of controllers.
 
+use formats::ControllerFile;
+use formats::weights::{ScalarWeight, WeightBlock};
+use formats::{Design, PlantSpec};
 use serde::Serialize;
-use synth::controller_file::ControllerFile;
-use synth::design::{Design, PlantSpec};
-use synth::weights::{ScalarWeight, WeightBlock};
 
 /// The design-complexity numbers of one controller.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -6,7 +6,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum SimError {
     /// A file or directory cannot be read or written.
-    #[error("{path}: {source}")]
+    #[error("{}", path.display())]
     Io {
         /// The file or directory.
         path: PathBuf,
@@ -37,15 +37,29 @@ pub enum SimError {
         /// Why it is rejected.
         reason: &'static str,
     },
-    /// The plant description cannot be turned into model parameters.
-    #[error("plant description: {0}")]
-    Plant(String),
+    /// The plant description cannot be read or turned into model parameters.
+    #[error(transparent)]
+    Physical(#[from] formats::PhysicalError),
     /// The model rejected a parameter or a state.
     #[error(transparent)]
     Model(#[from] ffsms::ModelError),
-    /// Loading, designing or writing a controller failed.
+    /// A design or controller file cannot be read, parsed or checked.
     #[error(transparent)]
-    Synth(#[from] Box<synth::SynthError>),
+    Format(#[from] formats::FormatError),
+    /// A controller file is missing or out of date with its design.
+    #[error(
+        "{}: {reason}: synthesise it again (`cargo xtask synth {}`, or `cargo xtask evaluate`, which synthesises stale controllers)",
+        controller.display(),
+        design.display()
+    )]
+    StaleController {
+        /// The design file.
+        design: PathBuf,
+        /// The controller file.
+        controller: PathBuf,
+        /// Why it cannot be used.
+        reason: String,
+    },
     /// A controller file holds a kind the simulator cannot run.
     #[error(
         "{name}: controller kind {kind:?} has no on-board law to simulate (MB-PD, MB-PD/H∞ and LPV/H∞ only)"
@@ -82,14 +96,21 @@ pub enum SimError {
     },
 }
 
-impl From<synth::SynthError> for SimError {
-    fn from(e: synth::SynthError) -> Self {
-        Self::Synth(Box::new(e))
-    }
-}
-
 /// `SimError::Io` for `path`, for `map_err`.
 pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> SimError {
     let path = path.into();
     move |source| SimError::Io { path, source }
+}
+
+/// An error and its causes as one line, `outer: cause: …`, for messages that carry another
+/// crate's error as text.
+pub(crate) fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
 }

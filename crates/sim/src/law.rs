@@ -2,12 +2,12 @@
 //! MB-PD/H∞ (12) with the H∞ controller discretised at the control period.
 
 use ffsms::ReducedModel;
+use formats::controller_file::{ControllerFile, ControllerKind, MbPdController};
 pub use runtime::{ControlLaw, JointMeasurement, JointReference};
 use runtime::{
     CoriolisTerm, Discretisation, LpvHinfLaw, MbPdHinfLaw, MbPdLaw, NominalModel, PdGains, SchedulingMap,
 };
 use serde::{Deserialize, Serialize};
-use synth::controller_file::{ControllerFile, ControllerKind, MbPdController};
 
 use crate::{SimError, plant};
 
@@ -48,14 +48,15 @@ fn mbpd_parts(
     settings: &LawSettings,
 ) -> Result<(PdGains, NominalModel), SimError> {
     let err = law_error(file);
-    let gains = PdGains::new(&mbpd.design.kp, &mbpd.design.kd).map_err(|e| err(e.to_string()))?;
+    let gains = PdGains::new(&mbpd.design.kp, &mbpd.design.kd).map_err(|e| err(crate::error::chain(&e)))?;
     let reduced = ReducedModel::new(&plant::parameters(&mbpd.model)?)?;
     let coriolis = if mbpd.design.model_coriolis || settings.force_coriolis {
         CoriolisTerm::Included
     } else {
         CoriolisTerm::Omitted
     };
-    let model = NominalModel::new(reduced, settings.h_cm, coriolis).map_err(|e| err(e.to_string()))?;
+    let model =
+        NominalModel::new(reduced, settings.h_cm, coriolis).map_err(|e| err(crate::error::chain(&e)))?;
     Ok((gains, model))
 }
 
@@ -73,13 +74,13 @@ pub fn build(file: &ControllerFile, settings: &LawSettings) -> Result<Box<dyn Co
                 .hinf
                 .controller
                 .to_state_space()
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| err(crate::error::chain(&e)))?;
             let method = match settings.discretisation {
                 HinfDiscretisation::Tustin => Discretisation::Tustin,
                 HinfDiscretisation::Zoh => Discretisation::Zoh,
             };
             let law = MbPdHinfLaw::new(gains, model, &k, settings.period, method)
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| err(crate::error::chain(&e)))?;
             Ok(Box::new(law))
         }
         ControllerKind::LpvHinf(l) => {
@@ -93,16 +94,16 @@ pub fn build(file: &ControllerFile, settings: &LawSettings) -> Result<Box<dyn Co
                 &psm.lower,
                 &psm.upper,
             )
-            .map_err(|e| err(e.to_string()))?;
+            .map_err(|e| err(crate::error::chain(&e)))?;
             let vertices = l
                 .polytopic
                 .vertices
                 .iter()
                 .map(|v| v.controller.to_state_space())
                 .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| err(crate::error::chain(&e)))?;
             let law = LpvHinfLaw::new(reduced, settings.h_cm, map, &vertices, settings.period)
-                .map_err(|e| err(e.to_string()))?;
+                .map_err(|e| err(crate::error::chain(&e)))?;
             Ok(Box::new(law))
         }
         ControllerKind::Hinf(_) | ControllerKind::Polytopic(_) => Err(SimError::UnsupportedController {

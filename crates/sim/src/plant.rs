@@ -2,13 +2,13 @@
 //! synth plant description (Tables I–II, slosh) and the ±spread perturbation.
 
 use ffsms::{MassAccounting, Parameters};
-use synth::physical::PlantDescription;
+use formats::PlantDescription;
 
 use crate::SimError;
 
 /// ffsms parameters for a plant description ([`PlantDescription::parameters`]).
 pub fn parameters(desc: &PlantDescription) -> Result<Parameters, SimError> {
-    desc.parameters().map_err(|e| SimError::Plant(e.to_string()))
+    Ok(desc.parameters()?)
 }
 
 /// How the true plant differs from the description.

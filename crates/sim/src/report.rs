@@ -283,7 +283,7 @@ fn scenario_text(study: &Study) -> String {
 fn lpv_text(study: &Study) -> String {
     let mut s = String::new();
     for o in &study.outcomes {
-        let synth::controller_file::ControllerKind::LpvHinf(l) = &o.controller.file.controller else {
+        let formats::ControllerKind::LpvHinf(l) = &o.controller.file.controller else {
             continue;
         };
         let psm = &l.psm;

@@ -4,8 +4,8 @@
 use std::path::PathBuf;
 
 use ffsms::{FullModel, Parameters};
-use synth::controller_file::ControllerFile;
-use synth::physical::PlantDescription;
+use formats::ControllerFile;
+use formats::PlantDescription;
 
 use crate::SimError;
 use crate::closed_loop::{self, LoopSettings};
@@ -50,7 +50,7 @@ impl Setup {
     /// Loads the scenario's plant description.
     pub fn new(scenario: Scenario) -> Result<Self, SimError> {
         let path = scenario.resolve(&scenario.file.plant);
-        let description = PlantDescription::load(&path).map_err(|e| SimError::Plant(e.to_string()))?;
+        let description = PlantDescription::load(&path)?;
         let nominal = plant::parameters(&description)?;
         Ok(Self {
             scenario,

@@ -105,7 +105,7 @@ impl Scenario {
     pub fn load(path: &Path) -> Result<Self, SimError> {
         let text = std::fs::read_to_string(path).map_err(io(path))?;
         let file: ScenarioFile = ron::Options::default()
-            .with_default_extension(synth::design::ron_extensions())
+            .with_default_extension(formats::ron_text::ron_extensions())
             .from_str(&text)
             .map_err(|e| SimError::Parse {
                 path: path.to_path_buf(),
@@ -185,6 +185,6 @@ impl Scenario {
 
     /// A path the scenario names, resolved relative to the scenario file.
     pub fn resolve(&self, reference: &Path) -> PathBuf {
-        synth::physical::resolve_reference(&self.path, reference)
+        formats::physical::resolve_reference(&self.path, reference)
     }
 }

@@ -1,13 +1,13 @@
-//! The trade-off study of Section IV over the scenario's designs: bring every controller file
-//! up to date (synthesise a design whose controller is missing or whose design hash
-//! differs), simulate each controller on the scenario, optionally over Monte Carlo draws.
+//! The trade-off study of Section IV over the scenario's designs: read every controller file
+//! (which must be up to date with its design), simulate each controller on the scenario,
+//! optionally over Monte Carlo draws.
 
 use std::path::{Path, PathBuf};
 
+use formats::cache::current_controller;
+use formats::{ControllerFile, Design};
 use rayon::prelude::*;
 use serde::Serialize;
-use synth::controller_file::ControllerFile;
-use synth::design::Design;
 
 use crate::SimError;
 use crate::complexity::Complexity;
@@ -23,9 +23,12 @@ pub struct StudyController {
     pub name: String,
     /// The design file.
     pub design_path: PathBuf,
+    /// The parsed design (the report describes its settings).
+    pub design: Design,
     /// The controller file.
     pub controller_path: PathBuf,
-    /// Whether this study synthesised it (it was missing or out of date).
+    /// Whether it was synthesised for this study (set by the caller that brought it up to
+    /// date).
     pub synthesised: bool,
     /// The controller file's content.
     pub file: ControllerFile,
@@ -33,25 +36,11 @@ pub struct StudyController {
     pub complexity: Complexity,
 }
 
-/// Loads `path` if it exists, parses and carries `hash`.
-fn current_controller(path: &Path, hash: &str) -> Option<ControllerFile> {
-    let file = ControllerFile::load(path).ok()?;
-    (file.design_hash == hash).then_some(file)
-}
-
-/// The controllers of the scenario's designs, synthesising (and writing to
-/// `controllers_dir`) those whose file is missing, unreadable or out of date.
+/// The controllers of the scenario's designs, read from `controllers_dir`. Each must be up to
+/// date with its design (same format, design hash and toolchain, see [`formats::cache`]);
+/// otherwise [`SimError::StaleController`] says why and how to bring it up to date
+/// (`cargo xtask evaluate` synthesises stale controllers before it calls this).
 pub fn controllers(setup: &Setup, controllers_dir: &Path) -> Result<Vec<StudyController>, SimError> {
-    controllers_reporting(setup, controllers_dir, &|_| {})
-}
-
-/// [`controllers`], telling `progress` which design is synthesised and which step of it runs
-/// (for a progress display).
-pub fn controllers_reporting(
-    setup: &Setup,
-    controllers_dir: &Path,
-    progress: synth::lpv::Progress<'_>,
-) -> Result<Vec<StudyController>, SimError> {
     setup
         .scenario
         .file
@@ -60,19 +49,12 @@ pub fn controllers_reporting(
         .map(|reference| {
             let design_path = setup.scenario.resolve(reference);
             let design = Design::load(&design_path)?;
-            let hash = design.hash()?;
-            let controller_path = controllers_dir.join(format!("{}.controller.ron", design.file.name));
-            let (file, synthesised) = match current_controller(&controller_path, &hash) {
-                Some(file) => (file, false),
-                None => {
-                    let name = &design.file.name;
-                    progress(&format!("synthesising {name}"));
-                    let step = |s: &str| progress(&format!("synthesising {name}: {s}"));
-                    let file = synth::pipeline::synthesize_design_reporting(&design, &step)?;
-                    file.write(controllers_dir)?;
-                    (file, true)
-                }
-            };
+            let (controller_path, found) = current_controller(&design, controllers_dir)?;
+            let file = found.map_err(|stale| SimError::StaleController {
+                design: design_path.clone(),
+                controller: controller_path.clone(),
+                reason: stale.to_string(),
+            })?;
             let name = design_path
                 .file_stem()
                 .map_or_else(|| design.file.name.clone(), |s| s.to_string_lossy().into_owned());
@@ -80,8 +62,9 @@ pub fn controllers_reporting(
                 name,
                 complexity: Complexity::of(&design, &file),
                 design_path,
+                design,
                 controller_path,
-                synthesised,
+                synthesised: false,
                 file,
             })
         })

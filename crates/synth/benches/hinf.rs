@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use synth::design::{Design, PlantSpec};
+use formats::design::{Design, PlantSpec};
 use synth::hinf::{HinfOptions, synthesize};
 use synth::riccati::care;
 
@@ -16,17 +16,13 @@ fn paper_plant() -> (lti::StateSpace, usize, usize) {
         panic!("designs/mbpd_hinf.ron is an MbPdHinf design")
     };
     let model =
-        synth::physical::PlantDescription::load_for_design(&path, &spec.mbpd.physical).expect("plant.ron");
-    let built = spec.design(&model).expect("generalized plant");
-    (
-        built.generalized.plant,
-        built.generalized.nmeas,
-        built.generalized.ncon,
-    )
+        formats::physical::PlantDescription::load_for_design(&path, &spec.mbpd.physical).expect("plant.ron");
+    let built = synth::mbpd_hinf::design(&spec, &model).expect("generalized plant");
+    let g = built.generalized;
+    (g.sys().clone(), g.nmeas(), g.ncon())
 }
 
 fn bench(c: &mut Criterion) {
-    lti::linalg::use_sequential_linear_algebra();
     let (plant, nmeas, ncon) = paper_plant();
     assert_eq!(plant.nstates(), 14);
     let options = HinfOptions::default();

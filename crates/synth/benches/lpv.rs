@@ -6,7 +6,7 @@ use std::path::Path;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use synth::design::Design;
+use formats::Design;
 use synth::pipeline::synthesize_design;
 
 fn bench(c: &mut Criterion) {

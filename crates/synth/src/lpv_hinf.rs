@@ -12,17 +12,16 @@
 //! D21 come from the weights only, so they are the same at every vertex, as polytopic
 //! synthesis requires.
 
-use std::path::PathBuf;
-
 use ffsms::trajectory::Trajectory;
 use ffsms::{QuasiLpv, ReducedModel};
 use lti::StateSpace;
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::mbpd_hinf::{GeneralizedPlant, HinfWeights, MbPdHinfError, weighted_plant};
-use crate::physical::{PhysicalError, PlantDescription};
-use crate::psm::{Psm, PsmError, PsmOptions, ffsms_affine_basis, sample_scheduling};
+use formats::{PhysicalError, PlantDescription};
+use lti::Partitioned;
+
+use crate::mbpd_hinf::{MbPdHinfError, weighted_plant};
+use crate::psm::{Psm, PsmError, ffsms_affine_basis, sample_scheduling};
 
 /// Errors of building the LPV/H∞ vertex plants.
 #[derive(Debug, Error)]
@@ -31,10 +30,10 @@ pub enum LpvHinfError {
     #[error(transparent)]
     Physical(#[from] PhysicalError),
     /// The model could not be evaluated along the trajectory.
-    #[error("quasi-LPV model along the trajectory: {0}")]
+    #[error("quasi-LPV model along the trajectory")]
     Model(#[from] ffsms::ModelError),
     /// PSM failed.
-    #[error("PSM: {0}")]
+    #[error("PSM")]
     Psm(#[from] PsmError),
     /// The weights are invalid or do not fit.
     #[error(transparent)]
@@ -50,26 +49,11 @@ pub enum LpvHinfError {
         reason: &'static str,
     },
     /// A vertex realization could not be built.
-    #[error("vertex realization: {0}")]
+    #[error("vertex realization")]
     Lti(#[from] lti::LtiError),
 }
 
-/// The LPV/H∞ part of a design file (payload of the `LpvHinf` plant variant).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LpvHinfSpec {
-    /// The plant description (Tables I–II, slosh, h_cm), relative to the design file.
-    pub physical: PathBuf,
-    /// Duration T (s) of the desired trajectory (40)–(41) along which ρ(x) is sampled.
-    pub trajectory_duration: f64,
-    /// Number of samples of ρ along it (at least 2).
-    pub samples: usize,
-    /// PSM settings: scaling, m, box margin.
-    #[serde(default)]
-    pub psm: PsmOptions,
-    /// The weights (49).
-    pub weights: HinfWeights,
-}
+pub use formats::LpvHinfSpec;
 
 /// The vertex plants and the reduction they come from.
 #[derive(Debug, Clone)]
@@ -79,59 +63,57 @@ pub struct LpvHinfDesign {
     /// θ at each vertex, k = 0 … 2^m − 1 (bit j of k set: θ_j at its upper bound).
     pub vertex_theta: Vec<Vec<f64>>,
     /// The generalized plant at each vertex.
-    pub vertices: Vec<GeneralizedPlant>,
+    pub vertices: Vec<Partitioned>,
 }
 
-impl LpvHinfSpec {
-    /// PSM along the trajectory and the vertex plants of the module documentation.
-    pub fn design(&self, plant: &PlantDescription) -> Result<LpvHinfDesign, LpvHinfError> {
-        if !(self.trajectory_duration > 0.0) || !self.trajectory_duration.is_finite() {
-            return Err(LpvHinfError::Invalid {
-                field: "trajectory_duration",
-                value: self.trajectory_duration,
-                reason: "must be positive and finite (seconds)",
-            });
-        }
-        if self.samples < 2 {
-            return Err(LpvHinfError::Invalid {
-                field: "samples",
-                value: self.samples as f64,
-                reason: "at least 2 samples are needed",
-            });
-        }
-        let model = ReducedModel::new(&plant.parameters()?)?;
-        let lpv = QuasiLpv::new(model, plant.h_cm);
-        let trajectory = Trajectory::paper(self.trajectory_duration);
-        let states: Vec<_> = (0..self.samples)
-            .map(|k| {
-                let t = self.trajectory_duration * k as f64 / (self.samples - 1) as f64;
-                let d = trajectory.desired(t);
-                ffsms::nalgebra::Vector4::new(d.q[0], d.q[1], d.qd[0], d.qd[1])
-            })
-            .collect();
-        let samples = sample_scheduling(&lpv, &states)?;
-        let psm = Psm::fit(&samples, &self.psm)?;
-        let (a0, basis) = ffsms_affine_basis();
-        let mapped = psm.map_affine(a0.as_ref(), &basis)?;
-        let weights = self.weights.check(plant.joints())?;
-        let b = ffsms::lpv::input_matrix();
-        let minus_b = lti::Matrix::from_fn(4, 2, |i, j| -b[(i, j)]);
-        let mut vertex_theta = Vec::new();
-        let mut vertices = Vec::new();
-        for vertex in mapped.vertices()? {
-            let g = StateSpace::new(
-                vertex.a,
-                minus_b.clone(),
-                lti::linalg::eye(4),
-                lti::Matrix::zeros(4, 2),
-            )?;
-            vertices.push(weighted_plant(&g, &weights)?);
-            vertex_theta.push(vertex.theta);
-        }
-        Ok(LpvHinfDesign {
-            psm,
-            vertex_theta,
-            vertices,
-        })
+/// PSM along the trajectory and the vertex plants of the module documentation.
+pub fn design(spec: &LpvHinfSpec, plant: &PlantDescription) -> Result<LpvHinfDesign, LpvHinfError> {
+    if !(spec.trajectory_duration > 0.0) || !spec.trajectory_duration.is_finite() {
+        return Err(LpvHinfError::Invalid {
+            field: "trajectory_duration",
+            value: spec.trajectory_duration,
+            reason: "must be positive and finite (seconds)",
+        });
     }
+    if spec.samples < 2 {
+        return Err(LpvHinfError::Invalid {
+            field: "samples",
+            value: spec.samples as f64,
+            reason: "at least 2 samples are needed",
+        });
+    }
+    let model = ReducedModel::new(&plant.parameters()?)?;
+    let lpv = QuasiLpv::new(model, plant.h_cm);
+    let trajectory = Trajectory::paper(spec.trajectory_duration);
+    let states: Vec<_> = (0..spec.samples)
+        .map(|k| {
+            let t = spec.trajectory_duration * k as f64 / (spec.samples - 1) as f64;
+            let d = trajectory.desired(t);
+            ffsms::nalgebra::Vector4::new(d.q[0], d.q[1], d.qd[0], d.qd[1])
+        })
+        .collect();
+    let samples = sample_scheduling(&lpv, &states)?;
+    let psm = Psm::fit(&samples, &spec.psm)?;
+    let (a0, basis) = ffsms_affine_basis();
+    let mapped = psm.map_affine(a0.as_ref(), &basis)?;
+    let weights = spec.weights.check(plant.joints()).map_err(MbPdHinfError::from)?;
+    let b = ffsms::lpv::input_matrix();
+    let minus_b = lti::Matrix::from_fn(4, 2, |i, j| -b[(i, j)]);
+    let mut vertex_theta = Vec::new();
+    let mut vertices = Vec::new();
+    for vertex in mapped.vertices()? {
+        let g = StateSpace::new(
+            vertex.a,
+            minus_b.clone(),
+            lti::linalg::eye(4),
+            lti::Matrix::zeros(4, 2),
+        )?;
+        vertices.push(weighted_plant(&g, &weights)?);
+        vertex_theta.push(vertex.theta);
+    }
+    Ok(LpvHinfDesign {
+        psm,
+        vertex_theta,
+        vertices,
+    })
 }

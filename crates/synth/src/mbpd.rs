@@ -12,12 +12,9 @@
 //! N = 2 components of the planar end-effector position, and the error of (7), (13)–(18) is
 //! `e = r_d − r_E`.
 
-use std::path::{Path, PathBuf};
-
-use serde::{Deserialize, Serialize};
+use formats::physical::{Panel, Slosh};
+use formats::{PhysicalError, PlantDescription};
 use thiserror::Error;
-
-use crate::physical::{Panel, PhysicalError, PlantDescription, Slosh};
 
 /// The value of ω_panel printed in (42) (rad/s), which (11) with Table II does not give.
 pub const PAPER_OMEGA_PANEL: f64 = 0.0917;
@@ -61,85 +58,7 @@ pub enum MbPdError {
 /// Number of end-effector coordinates a Cartesian design controls: the planar position.
 pub const CARTESIAN_COORDINATES: usize = 2;
 
-/// The coordinates the MB-PD error is written in.
-///
-/// In [`ControlSpace::Joint`] the law is (4)–(5) on the joint-space dynamics (1), with
-/// `e = q_d − q`. In [`ControlSpace::Cartesian`] it is the same computed-torque law on the
-/// Cartesian-space dynamics (2)–(3), with `e = r_d − r_E` the planar end-effector position
-/// error (N = 2) and `F = J^{-T} τ` through the generalized Jacobian J* of the free-floating
-/// arm. The rules (6), (9)–(11) and the generalized plant (13)–(18) are the same in both.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum ControlSpace {
-    /// Joint angles q, dynamics (1) (the paper's Section IV designs).
-    #[default]
-    Joint,
-    /// End-effector position r_E in the inertial plane, dynamics (2)–(3).
-    Cartesian,
-}
-
-/// The MB-PD part of a design file (payload of the `MbPd` plant variant).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MbPdSpec {
-    /// The plant description file, relative to the design file.
-    pub physical: PathBuf,
-    /// `r = ω_res / ω_h` in (9): at least 2 (the paper's choice (44)), ideally 5.
-    #[serde(default = "default_bandwidth_ratio")]
-    pub bandwidth_ratio: f64,
-    /// Damping ratio ζ in (6); the paper takes a critically damped response, ζ = 1.
-    #[serde(default = "default_zeta")]
-    pub zeta: f64,
-    /// Whether the law (4)/(12) evaluates `ĉ_h`; `false` sets `ĉ_h = 0`, as the paper does
-    /// for MB-PD/H∞ (Section IV.2).
-    #[serde(default = "default_model_coriolis")]
-    pub model_coriolis: bool,
-    /// The coordinates of the error `e` in (5), (7), (13)–(18); joint space when absent, so
-    /// existing design files keep their meaning.
-    #[serde(default)]
-    pub space: ControlSpace,
-}
-
-fn default_bandwidth_ratio() -> f64 {
-    2.0
-}
-
-fn default_zeta() -> f64 {
-    1.0
-}
-
-fn default_model_coriolis() -> bool {
-    true
-}
-
-/// The result of the MB-PD rules: gains (6) and the frequencies of (9)–(11).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MbPdDesign {
-    /// Diagonal of `K_P`, `k_p,i = ω_h,i²` (6).
-    pub kp: Vec<f64>,
-    /// Diagonal of `K_D`, `k_d,i = 2 ζ_i ω_h,i` (6).
-    pub kd: Vec<f64>,
-    /// ω_panel from (11) and Table II, as computed (rad/s).
-    pub omega_panel: f64,
-    /// ω_slosh from (11) (rad/s).
-    pub omega_slosh: f64,
-    /// ω_res = min(ω_panel, ω_slosh) (10) (rad/s).
-    pub omega_res: f64,
-    /// ω_h = ω_res / r (9) (rad/s).
-    pub omega_h: f64,
-    /// The damping ratio ζ used in (6).
-    pub zeta: f64,
-    /// The bandwidth ratio r used in (9).
-    pub bandwidth_ratio: f64,
-    /// Whether the law evaluates `ĉ_h`.
-    pub model_coriolis: bool,
-    /// The coordinates the gains act in: one `K_P`, `K_D` entry per joint (1), or per
-    /// end-effector coordinate (2)–(3). Joint space when absent from a controller file.
-    #[serde(default)]
-    pub space: ControlSpace,
-    /// Remarks for the user, such as the disagreement with (42).
-    pub notes: Vec<String>,
-}
+pub use formats::{ControlSpace, MbPdDesign, MbPdSpec};
 
 /// Cross-sectional area moment of inertia of the panel, `I = W H³ / 12` (m⁴).
 pub fn panel_area_moment(panel: &Panel) -> f64 {
@@ -183,64 +102,57 @@ pub fn pd_gains(omega_h: f64, zeta: f64) -> Result<(f64, f64), MbPdError> {
     Ok((omega_h * omega_h, 2.0 * zeta * omega_h))
 }
 
-impl MbPdSpec {
-    /// Loads the plant description this spec refers to, relative to `design_file`.
-    pub fn load_plant(&self, design_file: &Path) -> Result<PlantDescription, PhysicalError> {
-        PlantDescription::load_for_design(design_file, &self.physical)
+/// Applies (6), (9)–(11) to the plant description (which is validated first); every joint
+/// (or, in Cartesian space, every end-effector coordinate) gets the same ω_h and ζ, as in
+/// (44)–(45). A Cartesian design of a plant without exactly two joints is
+/// [`MbPdError::CartesianJoints`].
+pub fn design(spec: &MbPdSpec, plant: &PlantDescription) -> Result<MbPdDesign, MbPdError> {
+    plant.validate()?;
+    let joints = plant.joints();
+    let n = match spec.space {
+        ControlSpace::Joint => joints,
+        ControlSpace::Cartesian if joints == CARTESIAN_COORDINATES => CARTESIAN_COORDINATES,
+        ControlSpace::Cartesian => return Err(MbPdError::CartesianJoints { joints }),
+    };
+    let omega_panel = omega_panel(&plant.panel);
+    let omega_slosh = omega_slosh(&plant.slosh);
+    let omega_res = omega_res(omega_panel, omega_slosh);
+    let omega_h = omega_h(omega_res, spec.bandwidth_ratio)?;
+    let (kp, kd) = pd_gains(omega_h, spec.zeta)?;
+    let mut notes = vec![format!(
+        "omega_panel = {omega_panel:.6} rad/s is computed from (11) with Table II \
+         (I = W H^3/12, sigma = rho W H); the paper prints {PAPER_OMEGA_PANEL} rad/s in (42), \
+         which (11) with Table II does not give"
+    )];
+    let limiting = if omega_slosh <= omega_panel {
+        "slosh"
+    } else {
+        "panel"
+    };
+    notes.push(format!("omega_res (10) is the {limiting} frequency"));
+    if !spec.model_coriolis {
+        notes.push("c_h is not modelled: the law uses c_h = 0 (Section IV.2)".to_string());
     }
-
-    /// Applies (6), (9)–(11) to the plant description (which is validated first); every joint
-    /// (or, in Cartesian space, every end-effector coordinate) gets the same ω_h and ζ, as in
-    /// (44)–(45). A Cartesian design of a plant without exactly two joints is
-    /// [`MbPdError::CartesianJoints`].
-    pub fn design(&self, plant: &PlantDescription) -> Result<MbPdDesign, MbPdError> {
-        plant.validate()?;
-        let joints = plant.joints();
-        let n = match self.space {
-            ControlSpace::Joint => joints,
-            ControlSpace::Cartesian if joints == CARTESIAN_COORDINATES => CARTESIAN_COORDINATES,
-            ControlSpace::Cartesian => return Err(MbPdError::CartesianJoints { joints }),
-        };
-        let omega_panel = omega_panel(&plant.panel);
-        let omega_slosh = omega_slosh(&plant.slosh);
-        let omega_res = omega_res(omega_panel, omega_slosh);
-        let omega_h = omega_h(omega_res, self.bandwidth_ratio)?;
-        let (kp, kd) = pd_gains(omega_h, self.zeta)?;
-        let mut notes = vec![format!(
-            "omega_panel = {omega_panel:.6} rad/s is computed from (11) with Table II \
-             (I = W H^3/12, sigma = rho W H); the paper prints {PAPER_OMEGA_PANEL} rad/s in (42), \
-             which (11) with Table II does not give"
-        )];
-        let limiting = if omega_slosh <= omega_panel {
-            "slosh"
-        } else {
-            "panel"
-        };
-        notes.push(format!("omega_res (10) is the {limiting} frequency"));
-        if !self.model_coriolis {
-            notes.push("c_h is not modelled: the law uses c_h = 0 (Section IV.2)".to_string());
-        }
-        if self.space == ControlSpace::Cartesian {
-            notes.push(
-                "Cartesian space: K_P, K_D act on the end-effector position error e = r_d - r_E \
-                 (x, y in the inertial plane); the law is the computed torque on (2)-(3) through \
-                 the generalized Jacobian J*, and (6), (9)-(11) and the generalized plant (13)-(18) \
-                 are the same as in joint space (Sections III.1-III.2)"
-                    .to_string(),
-            );
-        }
-        Ok(MbPdDesign {
-            kp: vec![kp; n],
-            kd: vec![kd; n],
-            omega_panel,
-            omega_slosh,
-            omega_res,
-            omega_h,
-            zeta: self.zeta,
-            bandwidth_ratio: self.bandwidth_ratio,
-            model_coriolis: self.model_coriolis,
-            space: self.space,
-            notes,
-        })
+    if spec.space == ControlSpace::Cartesian {
+        notes.push(
+            "Cartesian space: K_P, K_D act on the end-effector position error e = r_d - r_E \
+             (x, y in the inertial plane); the law is the computed torque on (2)-(3) through \
+             the generalized Jacobian J*, and (6), (9)-(11) and the generalized plant (13)-(18) \
+             are the same as in joint space (Sections III.1-III.2)"
+                .to_string(),
+        );
     }
+    Ok(MbPdDesign {
+        kp: vec![kp; n],
+        kd: vec![kd; n],
+        omega_panel,
+        omega_slosh,
+        omega_res,
+        omega_h,
+        zeta: spec.zeta,
+        bandwidth_ratio: spec.bandwidth_ratio,
+        model_coriolis: spec.model_coriolis,
+        space: spec.space,
+        notes,
+    })
 }

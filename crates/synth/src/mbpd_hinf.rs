@@ -22,14 +22,13 @@
 //! to the number of joints), since the Cartesian law cancels (2)–(3) the way (12) cancels (1)
 //! and leaves `ë + K_D ė + K_P e = u∞` in end-effector coordinates.
 
+use formats::PlantDescription;
+use formats::weights::{WeightError, WeightErrorKind};
 use lti::linalg::eye;
-use lti::{LtiError, Matrix, StateSpace};
-use serde::{Deserialize, Serialize};
+use lti::{LtiError, Matrix, Partitioned, StateSpace};
 use thiserror::Error;
 
-use crate::mbpd::{MbPdDesign, MbPdError, MbPdSpec};
-use crate::physical::PlantDescription;
-use crate::weights::{DiagonalWeight, WeightBlock, WeightError};
+use crate::mbpd::{MbPdDesign, MbPdError};
 
 /// Errors of the MB-PD/H∞ plant assembly.
 #[derive(Debug, Error)]
@@ -40,18 +39,6 @@ pub enum MbPdHinfError {
     /// A weight is invalid.
     #[error(transparent)]
     Weight(#[from] WeightError),
-    /// A weight block has the wrong number of diagonal entries.
-    #[error("weight {name} has {found} diagonal entries, but the arm with {joints} joints needs {expected}")]
-    WeightSize {
-        /// The weight (`"W_u"`, `"W_e"`, `"W_d"`, `"W_n"`).
-        name: &'static str,
-        /// Required size (N for `W_u`, `W_d`; 2N for `W_e`, `W_n`).
-        expected: usize,
-        /// Given size.
-        found: usize,
-        /// Number of joints N.
-        joints: usize,
-    },
     /// `K_P` and `K_D` have different lengths, or none.
     #[error("K_P has {kp} and K_D has {kd} diagonal entries; they must be equal and at least 1")]
     GainLength {
@@ -65,53 +52,7 @@ pub enum MbPdHinfError {
     Lti(#[from] LtiError),
 }
 
-/// The four weights of an MB-PD/H∞ design, as written in a design file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HinfWeights {
-    /// `W_u` (N×N) on the control `u∞`.
-    pub w_u: WeightBlock,
-    /// `W_e` (2N×2N) on the error state `E = [e; ė]`.
-    pub w_e: WeightBlock,
-    /// `W_d` (N×N) shaping the disturbance at the control input.
-    pub w_d: WeightBlock,
-    /// `W_n` (2N×2N) shaping the measurement noise.
-    pub w_n: WeightBlock,
-}
-
-/// The MB-PD/H∞ part of a design file (payload of the `MbPdHinf` plant variant).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MbPdHinfSpec {
-    /// The MB-PD part: gains by (6), (9)–(11).
-    pub mbpd: MbPdSpec,
-    /// The weights (46)–(47) or others.
-    pub weights: HinfWeights,
-}
-
-/// The four weights, checked and realized.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CheckedWeights {
-    /// `W_u`.
-    pub w_u: DiagonalWeight,
-    /// `W_e`.
-    pub w_e: DiagonalWeight,
-    /// `W_d`.
-    pub w_d: DiagonalWeight,
-    /// `W_n`.
-    pub w_n: DiagonalWeight,
-}
-
-/// A generalized plant in the `hinfsyn(P, nmeas, ncon)` partition.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GeneralizedPlant {
-    /// `P` with inputs `[w; u]` and outputs `[z; y]`.
-    pub plant: StateSpace,
-    /// Number of measurements (the last outputs).
-    pub nmeas: usize,
-    /// Number of controls (the last inputs).
-    pub ncon: usize,
-}
+pub use formats::{CheckedWeights, HinfWeights, MbPdHinfSpec};
 
 /// An MB-PD/H∞ design before synthesis: the MB-PD result, the weights, the plant `P`.
 #[derive(Debug, Clone, PartialEq)]
@@ -121,45 +62,19 @@ pub struct MbPdHinfDesign {
     /// The checked weights.
     pub weights: CheckedWeights,
     /// The generalized plant.
-    pub generalized: GeneralizedPlant,
+    pub generalized: Partitioned,
 }
 
-impl HinfWeights {
-    /// Checks each weight under its name (`"W_u"`, `"W_e"`, `"W_d"`, `"W_n"`) and its size
-    /// for an arm with `joints` joints.
-    pub fn check(&self, joints: usize) -> Result<CheckedWeights, MbPdHinfError> {
-        let sized = |name: &'static str, block: &WeightBlock, expected: usize| {
-            if block.size() != expected {
-                return Err(MbPdHinfError::WeightSize {
-                    name,
-                    expected,
-                    found: block.size(),
-                    joints,
-                });
-            }
-            Ok(block.check(name)?)
-        };
-        Ok(CheckedWeights {
-            w_u: sized("W_u", &self.w_u, joints)?,
-            w_e: sized("W_e", &self.w_e, 2 * joints)?,
-            w_d: sized("W_d", &self.w_d, joints)?,
-            w_n: sized("W_n", &self.w_n, 2 * joints)?,
-        })
-    }
-}
-
-impl MbPdHinfSpec {
-    /// The MB-PD gains, the checked weights and the generalized plant.
-    pub fn design(&self, plant: &PlantDescription) -> Result<MbPdHinfDesign, MbPdHinfError> {
-        let mbpd = self.mbpd.design(plant)?;
-        let weights = self.weights.check(plant.joints())?;
-        let generalized = generalized_plant(&mbpd.kp, &mbpd.kd, &weights)?;
-        Ok(MbPdHinfDesign {
-            mbpd,
-            weights,
-            generalized,
-        })
-    }
+/// The MB-PD gains, the checked weights and the generalized plant of an MB-PD/H∞ design.
+pub fn design(spec: &MbPdHinfSpec, plant: &PlantDescription) -> Result<MbPdHinfDesign, MbPdHinfError> {
+    let mbpd = crate::mbpd::design(&spec.mbpd, plant)?;
+    let weights = spec.weights.check(plant.joints())?;
+    let generalized = generalized_plant(&mbpd.kp, &mbpd.kd, &weights)?;
+    Ok(MbPdHinfDesign {
+        mbpd,
+        weights,
+        generalized,
+    })
 }
 
 /// The error dynamics (15)–(18), `Ė = A E + B u∞`, `y = E`, with `E = [e; ė]`:
@@ -191,7 +106,7 @@ pub fn generalized_plant(
     kp: &[f64],
     kd: &[f64],
     weights: &CheckedWeights,
-) -> Result<GeneralizedPlant, MbPdHinfError> {
+) -> Result<Partitioned, MbPdHinfError> {
     weighted_plant(&error_dynamics(kp, kd)?, weights)
 }
 
@@ -199,7 +114,7 @@ pub fn generalized_plant(
 /// N inputs, 2N states): exogenous inputs `w = [d; n]` (d through W_d at the control input,
 /// n through W_n on the measured error), control u, outputs `z = [W_u u; W_e E]`,
 /// `y = E + W_n n`. Shared by the MB-PD/H∞ plant and the LPV vertex plants.
-pub fn weighted_plant(g: &StateSpace, weights: &CheckedWeights) -> Result<GeneralizedPlant, MbPdHinfError> {
+pub fn weighted_plant(g: &StateSpace, weights: &CheckedWeights) -> Result<Partitioned, MbPdHinfError> {
     let n = g.ninputs();
     let sizes = [
         ("W_u", &weights.w_u, n),
@@ -209,12 +124,14 @@ pub fn weighted_plant(g: &StateSpace, weights: &CheckedWeights) -> Result<Genera
     ];
     for (name, w, expected) in sizes {
         if w.size() != expected {
-            return Err(MbPdHinfError::WeightSize {
-                name,
-                expected,
-                found: w.size(),
-                joints: n,
-            });
+            return Err(MbPdHinfError::Weight(WeightError {
+                name: name.to_string(),
+                reason: WeightErrorKind::Size {
+                    expected,
+                    found: w.size(),
+                    joints: n,
+                },
+            }));
         }
     }
     let (wu, we, wd, wn) = (
@@ -259,11 +176,7 @@ pub fn weighted_plant(g: &StateSpace, weights: &CheckedWeights) -> Result<Genera
     put(&mut d, 0, i_u, wu.d());
     put(&mut d, r_y, i_n, wn.d());
 
-    Ok(GeneralizedPlant {
-        plant: StateSpace::new(a, b, c, d)?,
-        nmeas: ne,
-        ncon: n,
-    })
+    Ok(Partitioned::new(StateSpace::new(a, b, c, d)?, ne, n)?)
 }
 
 fn put(target: &mut Matrix, row: usize, col: usize, block: &Matrix) {

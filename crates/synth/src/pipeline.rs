@@ -2,17 +2,16 @@
 
 use std::time::Instant;
 
-use lti::StateSpace;
-
-use crate::controller_file::{
+use formats::controller_file::{
     ControllerFile, ControllerKind, FORMAT, GammaTrace, HinfController, LpvHinfController, MbPdController,
-    MbPdHinfController, PartitionedPlant, PolytopicController, Realization, VertexEntry,
+    MbPdHinfController, PartitionedPlant, PolytopicController, Realization, Toolchain, VertexEntry,
 };
-use crate::design::{Design, PlantSpec};
+use formats::{Design, PlantDescription, PlantSpec};
+use lti::Partitioned;
+
 use crate::error::SynthError;
-use crate::hinf::{Verdict, synthesize};
+use crate::hinf::Verdict;
 use crate::lpv::{PolytopicPlant, synthesize_polytopic_reporting};
-use crate::physical::PlantDescription;
 
 /// Synthesises the controller a design asks for. Nothing is written here; an H∞ part is
 /// certified (see [`crate::hinf`]).
@@ -25,32 +24,21 @@ pub fn synthesize_design_reporting(
     design: &Design,
     progress: crate::lpv::Progress<'_>,
 ) -> Result<ControllerFile, SynthError> {
-    // Sequential from the first step (the PSM's SVD too): faer's parallel kernels round
-    // differently with the thread count, and the LMI solutions of the paper's LPV design
-    // amplify rounding, so the same design file would give other controllers elsewhere.
-    lti::linalg::use_sequential_linear_algebra();
     let start = Instant::now();
+    let path = || design.path.clone();
     let controller = match &design.file.plant {
-        PlantSpec::StateSpace(g) => {
-            let (plant, nmeas, ncon) = design.generalized_plant(g)?;
-            ControllerKind::Hinf(hinf_part(design, &plant, nmeas, ncon)?)
-        }
+        PlantSpec::StateSpace(g) => ControllerKind::Hinf(hinf_part(design, &design.generalized_plant(g)?)?),
         PlantSpec::MbPd(spec) => {
-            let model = load_physical(design, &spec.physical)?;
-            let gains = spec.design(&model).map_err(|source| SynthError::MbPd {
-                path: design.path.clone(),
-                source,
-            })?;
+            let model = load_physical(design, &spec.physical, "MB-PD")?;
+            let gains = crate::mbpd::design(spec, &model)
+                .map_err(|source| SynthError::MbPd { path: path(), source })?;
             ControllerKind::MbPd(MbPdController { design: gains, model })
         }
         PlantSpec::MbPdHinf(spec) => {
-            let model = load_physical(design, &spec.mbpd.physical)?;
-            let built = spec.design(&model).map_err(|source| SynthError::MbPdHinf {
-                path: design.path.clone(),
-                source,
-            })?;
-            let g = &built.generalized;
-            let hinf = hinf_part(design, &g.plant, g.nmeas, g.ncon)?;
+            let model = load_physical(design, &spec.mbpd.physical, "MB-PD/H∞")?;
+            let built = crate::mbpd_hinf::design(spec, &model)
+                .map_err(|source| SynthError::MbPdHinf { path: path(), source })?;
+            let hinf = hinf_part(design, &built.generalized)?;
             ControllerKind::MbPdHinf(Box::new(MbPdHinfController {
                 mbpd: MbPdController {
                     design: built.mbpd,
@@ -60,25 +48,18 @@ pub fn synthesize_design_reporting(
             }))
         }
         PlantSpec::Polytope(spec) => {
-            let plant = design.polytopic_plant(spec)?;
-            ControllerKind::Polytopic(Box::new(polytopic_part(design, &plant, progress)?))
+            let vertices = design.polytope_vertices(spec)?;
+            ControllerKind::Polytopic(Box::new(polytopic_part(design, &vertices, progress)?))
         }
         PlantSpec::LpvHinf(spec) => {
-            let model = load_physical(design, &spec.physical)?;
-            let built = spec.design(&model).map_err(|source| SynthError::LpvHinf {
-                path: design.path.clone(),
-                source,
-            })?;
-            let plant = PolytopicPlant {
-                vertices: built.vertices.iter().map(|v| v.plant.clone()).collect(),
-                nmeas: built.vertices[0].nmeas,
-                ncon: built.vertices[0].ncon,
-            };
+            let model = load_physical(design, &spec.physical, "LPV/H∞")?;
+            let built = crate::lpv_hinf::design(spec, &model)
+                .map_err(|source| SynthError::LpvHinf { path: path(), source })?;
             ControllerKind::LpvHinf(Box::new(LpvHinfController {
                 model,
-                psm: built.psm,
+                psm: built.psm.record(),
                 vertex_theta: built.vertex_theta,
-                polytopic: polytopic_part(design, &plant, progress)?,
+                polytopic: polytopic_part(design, &built.vertices, progress)?,
             }))
         }
     };
@@ -86,25 +67,31 @@ pub fn synthesize_design_reporting(
         format: FORMAT.into(),
         name: design.file.name.clone(),
         design_hash: design.hash()?,
-        toolchain_version: env!("CARGO_PKG_VERSION").into(),
+        toolchain: Toolchain::this(),
         synthesis_time_s: start.elapsed().as_secs_f64(),
         controller,
     })
 }
 
-fn load_physical(design: &Design, reference: &std::path::Path) -> Result<PlantDescription, SynthError> {
-    PlantDescription::load_for_design(&design.path, reference).map_err(|e| SynthError::MbPd {
+fn load_physical(
+    design: &Design,
+    reference: &std::path::Path,
+    kind: &'static str,
+) -> Result<PlantDescription, SynthError> {
+    PlantDescription::load_for_design(&design.path, reference).map_err(|source| SynthError::Physical {
         path: design.path.clone(),
-        source: crate::mbpd::MbPdError::Physical(e),
+        kind,
+        source,
     })
 }
 
 fn polytopic_part(
     design: &Design,
-    plant: &PolytopicPlant,
+    vertices: &[Partitioned],
     progress: crate::lpv::Progress<'_>,
 ) -> Result<PolytopicController, SynthError> {
-    let d = synthesize_polytopic_reporting(plant, &design.file.lpv, progress).map_err(|source| {
+    let plant = PolytopicPlant::of(vertices);
+    let d = synthesize_polytopic_reporting(&plant, &design.file.lpv, progress).map_err(|source| {
         SynthError::Lpv {
             path: design.path.clone(),
             source,
@@ -113,26 +100,20 @@ fn polytopic_part(
     Ok(PolytopicController {
         gamma: d.gamma,
         gamma_opt: d.certificate.gamma_lmi,
-        vertices: plant
-            .vertices
+        vertices: vertices
             .iter()
             .zip(&d.controllers)
             .map(|(p, k)| VertexEntry {
                 controller: Realization::of(k),
-                plant: PartitionedPlant::of(p, plant.nmeas, plant.ncon),
+                plant: PartitionedPlant::of(p),
             })
             .collect(),
         certificate: d.certificate,
     })
 }
 
-fn hinf_part(
-    design: &Design,
-    plant: &StateSpace,
-    nmeas: usize,
-    ncon: usize,
-) -> Result<HinfController, SynthError> {
-    let d = synthesize(plant, nmeas, ncon, &design.file.hinf).map_err(|source| SynthError::Hinf {
+fn hinf_part(design: &Design, plant: &Partitioned) -> Result<HinfController, SynthError> {
+    let d = crate::hinfsyn(plant, &design.file.hinf).map_err(|source| SynthError::Hinf {
         path: design.path.clone(),
         source,
     })?;
@@ -159,7 +140,7 @@ fn hinf_part(
             })
             .collect(),
         controller: Realization::of(&d.controller),
-        plant: PartitionedPlant::of(plant, nmeas, ncon),
+        plant: PartitionedPlant::of(plant),
         certificate: d.certificate,
     })
 }

@@ -28,7 +28,6 @@
 use faer::{Mat, MatRef};
 use ffsms::QuasiLpv;
 use ffsms::nalgebra::Vector4;
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// The largest m for which [`MappedAffine::vertices`] builds the 2^m vertices (2^16 = 65 536).
@@ -109,53 +108,11 @@ pub enum PsmError {
     },
 }
 
-/// The scale s_i of the normalisation (step 2 of the module documentation).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub enum Scaling {
-    /// s_i = max_k |ρ_ik − ρ̄_i|: normalised components in [−1, 1] (default).
-    #[default]
-    MaxDeviation,
-    /// s_i = the (population) standard deviation of ρ_i over the samples.
-    StandardDeviation,
-    /// s_i = 1: the centred data as they are (components weighted by their physical size).
-    None,
-}
-
-/// How many directions m to keep (step 4).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum Order {
-    /// Exactly m directions (the paper: m = 4, Section IV.3).
-    Count(usize),
-    /// The smallest m with Σ_{k≤m} σ_k² ≥ fraction · Σ_k σ_k², fraction in (0, 1].
-    Energy(f64),
-}
-
-/// Options of [`Psm::fit`].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PsmOptions {
-    /// The normalisation scale.
-    pub scaling: Scaling,
-    /// The number of directions kept.
-    pub order: Order,
-    /// Relative margin of the θ box: each half-width (max − min)/2 of the data's θ_j range is
-    /// multiplied by (1 + margin) about its centre; ≥ 0.
-    pub margin: f64,
-}
-
-impl Default for PsmOptions {
-    /// Max-deviation scaling, m = 4 as in the paper (Section IV.3), 10 % margin.
-    fn default() -> Self {
-        Self {
-            scaling: Scaling::MaxDeviation,
-            order: Order::Count(4),
-            margin: 0.1,
-        }
-    }
-}
+pub use formats::{Order, PsmOptions, Scaling};
 
 /// The PSM reduction of one data set: everything the controller file needs to map ρ to θ
-/// and to rebuild the vertices (serde-friendly).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// and to rebuild the vertices ([`Psm::record`] is its controller-file form).
+#[derive(Debug, Clone, PartialEq)]
 pub struct Psm {
     /// Number of samples N.
     pub samples: usize,
@@ -192,11 +149,30 @@ pub struct Psm {
 }
 
 impl Psm {
+    /// The controller-file form of this reduction.
+    pub fn record(&self) -> formats::PsmRecord {
+        formats::PsmRecord {
+            samples: self.samples,
+            scaling: self.scaling,
+            singular_values: self.singular_values.clone(),
+            reconstruction_errors: self.reconstruction_errors.clone(),
+            order: self.order,
+            reconstruction_error: self.reconstruction_error,
+            means: self.means.clone(),
+            scales: self.scales.clone(),
+            constant_components: self.constant_components.clone(),
+            directions: self.directions.clone(),
+            theta_min: self.theta_min.clone(),
+            theta_max: self.theta_max.clone(),
+            margin: self.margin,
+            lower: self.lower.clone(),
+            upper: self.upper.clone(),
+        }
+    }
+
     /// The reduction of `samples` (N samples of ρ, each with the same l components; the
     /// columns of the data matrix) with `options`: steps 2–4 and the box of step 6.
     pub fn fit<S: AsRef<[f64]>>(samples: &[S], options: &PsmOptions) -> Result<Self, PsmError> {
-        // Sequential: faer's parallel SVD rounds differently with the thread count.
-        lti::linalg::use_sequential_linear_algebra();
         if !(options.margin >= 0.0) || !options.margin.is_finite() {
             return Err(PsmError::Option {
                 option: "margin",

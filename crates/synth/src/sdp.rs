@@ -25,7 +25,6 @@ use clarabel::solver::{
     SupportedConeT,
 };
 use faer::Mat;
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Errors of building or solving an SDP.
@@ -339,100 +338,20 @@ impl Affine {
     }
 }
 
-/// Solver settings.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct SdpSettings {
-    /// Iteration limit.
-    pub max_iter: u32,
-    /// Relative duality-gap and feasibility tolerance.
-    pub tolerance: f64,
-    /// Print clarabel's own iteration log.
-    pub verbose: bool,
-}
+pub use formats::SdpSettings;
 
-impl Default for SdpSettings {
-    /// 200 iterations, tolerance 1e-11, quiet.
-    fn default() -> Self {
-        Self {
-            max_iter: 200,
-            tolerance: 1e-11,
-            verbose: false,
-        }
+pub use formats::{LmiMargin, SdpReport, SdpStatus};
+
+/// The outcome of clarabel's status, in words.
+fn status_of(status: SolverStatus) -> SdpStatus {
+    match status {
+        SolverStatus::Solved => SdpStatus::Solved,
+        SolverStatus::AlmostSolved => SdpStatus::AlmostSolved,
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => SdpStatus::Infeasible,
+        SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => SdpStatus::Unbounded,
+        SolverStatus::MaxIterations | SolverStatus::MaxTime => SdpStatus::IterationLimit,
+        _ => SdpStatus::NumericalFailure,
     }
-}
-
-/// The solver's outcome, in words.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SdpStatus {
-    /// Solved to the requested tolerance.
-    Solved,
-    /// Solved to reduced accuracy.
-    AlmostSolved,
-    /// A certificate of infeasibility was found.
-    Infeasible,
-    /// The objective is unbounded below (dual infeasible).
-    Unbounded,
-    /// Iteration or time limit.
-    IterationLimit,
-    /// Numerical failure or lack of progress.
-    NumericalFailure,
-}
-
-impl SdpStatus {
-    fn of(status: SolverStatus) -> Self {
-        match status {
-            SolverStatus::Solved => Self::Solved,
-            SolverStatus::AlmostSolved => Self::AlmostSolved,
-            SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Self::Infeasible,
-            SolverStatus::DualInfeasible | SolverStatus::AlmostDualInfeasible => Self::Unbounded,
-            SolverStatus::MaxIterations | SolverStatus::MaxTime => Self::IterationLimit,
-            _ => Self::NumericalFailure,
-        }
-    }
-
-    /// Whether the returned point is a solution (to full or reduced accuracy).
-    pub fn is_solved(self) -> bool {
-        matches!(self, Self::Solved | Self::AlmostSolved)
-    }
-}
-
-/// What the solver did, and how well each LMI holds at its answer.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SdpReport {
-    /// Outcome.
-    pub status: SdpStatus,
-    /// Interior-point iterations.
-    pub iterations: u32,
-    /// Primal residual (of the scaled problem).
-    pub primal_residual: f64,
-    /// Dual residual (of the scaled problem).
-    pub dual_residual: f64,
-    /// Primal objective.
-    pub primal_objective: f64,
-    /// Dual objective.
-    pub dual_objective: f64,
-    /// Number of decision coordinates.
-    pub variables: usize,
-    /// Each LMI with the minimum eigenvalue of its (unscaled) matrix at the answer.
-    pub lmis: Vec<LmiMargin>,
-    /// Solve time (s).
-    pub solve_time_s: f64,
-}
-
-/// One LMI at the solution.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LmiMargin {
-    /// Its name.
-    pub name: String,
-    /// Its dimension.
-    pub dim: usize,
-    /// λ_min(F(x)) (≥ 0 when the LMI F ⪰ 0 holds).
-    pub min_eigenvalue: f64,
-    /// λ_min(F(x)) / max(1, ‖F(x)‖₂): the margin relative to the matrix's size.
-    pub relative_margin: f64,
 }
 
 /// An SDP: minimise cᵀx subject to LMIs F_i(x) ⪰ 0 and scalar bounds.
@@ -654,7 +573,7 @@ impl Problem {
             })
             .collect::<Result<Vec<_>, SdpError>>()?;
         let report = SdpReport {
-            status: SdpStatus::of(solver.solution.status),
+            status: status_of(solver.solution.status),
             iterations: solver.solution.iterations,
             primal_residual: info.res_primal,
             dual_residual: info.res_dual,

@@ -5,10 +5,9 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-use synth::SynthError;
-use synth::design::{Design, PlantSpec};
+use formats::design::{Design, PlantSpec};
+use formats::physical::PlantDescription;
 use synth::mbpd::{ControlSpace, MbPdDesign, MbPdError, MbPdSpec};
-use synth::physical::PlantDescription;
 
 fn designs_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
@@ -52,13 +51,15 @@ fn cartesian_mbpd_design_parses_and_keeps_the_joint_space_gains() {
     let design = Design::load(&path).unwrap();
     let spec = mbpd_spec(&design);
     assert_eq!(spec.space, ControlSpace::Cartesian);
-    let plant = spec.load_plant(&path).unwrap();
-    let cartesian = spec.design(&plant).unwrap();
-    let joint = MbPdSpec {
-        space: ControlSpace::Joint,
-        ..spec.clone()
-    }
-    .design(&plant)
+    let plant = formats::PlantDescription::load_for_design(&path, &spec.physical).unwrap();
+    let cartesian = synth::mbpd::design(&spec, &plant).unwrap();
+    let joint = synth::mbpd::design(
+        &MbPdSpec {
+            space: ControlSpace::Joint,
+            ..spec.clone()
+        },
+        &plant,
+    )
     .unwrap();
     assert_eq!(cartesian.space, ControlSpace::Cartesian);
     assert_eq!(joint.space, ControlSpace::Joint);
@@ -86,11 +87,11 @@ fn cartesian_space_in_an_mbpd_hinf_design_parses_and_assembles_the_same_plant() 
         panic!("not an MB-PD/H∞ design")
     };
     assert_eq!(spec.mbpd.space, ControlSpace::Cartesian);
-    let plant = spec.mbpd.load_plant(&path).unwrap();
-    let cartesian = spec.design(&plant).unwrap();
+    let plant = formats::PlantDescription::load_for_design(&path, &spec.mbpd.physical).unwrap();
+    let cartesian = synth::mbpd_hinf::design(&spec, &plant).unwrap();
     let mut joint_spec = (**spec).clone();
     joint_spec.mbpd.space = ControlSpace::Joint;
-    let joint = joint_spec.design(&plant).unwrap();
+    let joint = synth::mbpd_hinf::design(&joint_spec, &plant).unwrap();
     assert_eq!(cartesian.mbpd.space, ControlSpace::Cartesian);
     assert_eq!(cartesian.generalized, joint.generalized);
 }
@@ -107,7 +108,7 @@ fn design_files_without_space_are_joint_space() {
 fn an_unknown_space_is_a_parse_error() {
     let (_dir, path) = design_beside_plant("mbpd_task.ron", &mbpd_text("Task"));
     let err = Design::load(&path).unwrap_err();
-    assert!(matches!(err, SynthError::Parse { .. }), "{err}");
+    assert!(matches!(err, formats::FormatError::Parse { .. }), "{err}");
     assert!(err.to_string().contains("Task"), "{err}");
 }
 
@@ -128,7 +129,7 @@ fn a_cartesian_design_needs_two_joints() {
     plant.bodies.push(link);
     assert_eq!(plant.joints(), 3);
     let spec: MbPdSpec = ron::from_str(r#"(physical: "plant.ron", space: Cartesian)"#).unwrap();
-    match spec.design(&plant) {
+    match synth::mbpd::design(&spec, &plant) {
         Err(MbPdError::CartesianJoints { joints: 3 }) => {}
         other => panic!("{other:?}"),
     }

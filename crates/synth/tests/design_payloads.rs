@@ -4,11 +4,11 @@
 
 use std::path::Path;
 
+use formats::physical::PlantDescription;
 use ron::extensions::Extensions;
 use serde::Deserialize;
 use synth::mbpd::MbPdSpec;
 use synth::mbpd_hinf::MbPdHinfSpec;
-use synth::physical::PlantDescription;
 
 /// Stand-in for the top level of a design file.
 #[derive(Deserialize)]
@@ -102,8 +102,8 @@ fn proposed_mbpd_design_file_parses_and_designs_section_iv_1() {
     let Plant::MbPd(spec) = design.plant else {
         panic!("expected MbPd")
     };
-    let plant = spec.load_plant(&designs_dir().join("mbpd.ron")).unwrap();
-    let d = spec.design(&plant).unwrap();
+    let plant = PlantDescription::load_for_design(&designs_dir().join("mbpd.ron"), &spec.physical).unwrap();
+    let d = synth::mbpd::design(&spec, &plant).unwrap();
     // (45) from k_slosh = 0.41, m_slosh = 50: K_P = k/(4m), K_D = √(k/m).
     assert!((d.kp[0] - 0.41 / 200.0).abs() < 1e-15 && (d.kd[0] - (0.41_f64 / 50.0).sqrt()).abs() < 1e-15);
     assert!(d.model_coriolis);
@@ -117,14 +117,12 @@ fn proposed_mbpd_hinf_design_file_parses_and_builds_the_14_state_plant() {
     let Plant::MbPdHinf(spec) = design.plant else {
         panic!("expected MbPdHinf")
     };
-    let plant: PlantDescription = spec
-        .mbpd
-        .load_plant(&designs_dir().join("mbpd_hinf.ron"))
-        .unwrap();
-    let d = spec.design(&plant).unwrap();
+    let plant =
+        PlantDescription::load_for_design(&designs_dir().join("mbpd_hinf.ron"), &spec.mbpd.physical).unwrap();
+    let d = synth::mbpd_hinf::design(&spec, &plant).unwrap();
     assert!(!d.mbpd.model_coriolis);
-    assert_eq!(d.generalized.plant.nstates(), 14);
-    assert_eq!((d.generalized.nmeas, d.generalized.ncon), (4, 2));
+    assert_eq!(d.generalized.sys().nstates(), 14);
+    assert_eq!((d.generalized.nmeas(), d.generalized.ncon()), (4, 2));
     assert_eq!(d.weights.w_u.high_frequency_gains(), vec![1000.0; 2]);
     assert_eq!(d.weights.w_e.dc_gains(), vec![1000.0; 4]);
 }

@@ -124,7 +124,7 @@ fn sweep(g: &StateSpace) -> f64 {
 /// Relative tolerance of the γ_opt invariance: 1e-8, or what the conditioning of the two
 /// Riccati equations allows in double precision when that is worse (κ · 1e-16, κ the larger
 /// condition estimate of either problem).
-fn invariance_tolerance(a: &synth::hinf::Certificate, b: &synth::hinf::Certificate) -> f64 {
+fn invariance_tolerance(a: &synth::hinf::HinfCertificate, b: &synth::hinf::HinfCertificate) -> f64 {
     let kappa = [a.x_condition, a.y_condition, b.x_condition, b.y_condition]
         .into_iter()
         .fold(1.0f64, f64::max);

@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use synth::design::{Design, PlantSpec};
+use formats::design::{Design, PlantSpec};
+use formats::physical::PlantDescription;
 use synth::hinf::{HinfOptions, synthesize};
 use synth::lpv::{LpvOptions, PolytopicPlant, synthesize_polytopic};
-use synth::physical::PlantDescription;
 
 fn design(name: &str) -> Design {
     Design::load(
@@ -24,11 +24,11 @@ fn paper_mbpd_hinf_plant_as_a_single_vertex_gives_the_riccati_gamma_opt() {
         panic!("not MB-PD/H∞")
     };
     let model = PlantDescription::load_for_design(&d.path, &spec.mbpd.physical).unwrap();
-    let g = spec.design(&model).unwrap().generalized;
+    let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
     let riccati = synthesize(
-        &g.plant,
-        g.nmeas,
-        g.ncon,
+        &g.sys(),
+        g.nmeas(),
+        g.ncon(),
         &HinfOptions {
             gamma_rel_tol: 1e-9,
             ..Default::default()
@@ -36,9 +36,9 @@ fn paper_mbpd_hinf_plant_as_a_single_vertex_gives_the_riccati_gamma_opt() {
     )
     .unwrap();
     let poly = PolytopicPlant {
-        vertices: vec![g.plant.clone()],
-        nmeas: g.nmeas,
-        ncon: g.ncon,
+        vertices: vec![g.sys().clone()],
+        nmeas: g.nmeas(),
+        ncon: g.ncon(),
     };
     // γ from the LMI tests alone, not narrowed from the Riccati bound.
     let options = LpvOptions {
@@ -65,7 +65,7 @@ fn poly_example_vertices_certified_and_blends_stable() {
     let PlantSpec::Polytope(spec) = &d.file.plant else {
         panic!("not a polytope")
     };
-    let plant = d.polytopic_plant(spec).unwrap();
+    let plant = PolytopicPlant::of(&d.polytope_vertices(spec).unwrap());
     let lpv = synthesize_polytopic(&plant, &LpvOptions::default()).unwrap();
     for v in &lpv.certificate.vertices {
         assert!(
@@ -113,10 +113,11 @@ fn vertex_dependent_b2_is_refused_with_its_name_and_vertex() {
         panic!("not a polytope")
     };
     let mut spec = spec.clone();
-    spec.vertices[1].b = synth::matrix_rows::MatrixRows::from_matrix(&lti::Matrix::from_fn(1, 2, |_, j| {
-        if j == 1 { 2.0 } else { 1.0 }
-    }));
-    let plant = d.polytopic_plant(&spec).unwrap();
+    spec.vertices[1].b =
+        formats::matrix_rows::MatrixRows::from_matrix(&lti::Matrix::from_fn(1, 2, |_, j| {
+            if j == 1 { 2.0 } else { 1.0 }
+        }));
+    let plant = PolytopicPlant::of(&d.polytope_vertices(&spec).unwrap());
     let e = synthesize_polytopic(&plant, &LpvOptions::default())
         .unwrap_err()
         .to_string();

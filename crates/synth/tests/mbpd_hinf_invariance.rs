@@ -5,11 +5,11 @@
 
 use std::path::Path;
 
+use formats::design::{Design, PlantSpec};
+use formats::physical::PlantDescription;
 use lti::{Matrix, StateSpace};
-use synth::design::{Design, PlantSpec};
 use synth::hinf::{HinfOptions, synthesize};
 use synth::mbpd_hinf::MbPdHinfSpec;
-use synth::physical::PlantDescription;
 
 fn paper_design() -> (Design, Box<MbPdHinfSpec>, PlantDescription) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/mbpd_hinf.ron");
@@ -43,12 +43,12 @@ fn assert_same(reference: f64, other: f64, what: &str) {
 #[test]
 fn paper_plant_gamma_opt_is_invariant() {
     let (_, spec, model) = paper_design();
-    let g = spec.design(&model).unwrap().generalized;
-    let reference = gamma_opt(&g.plant, g.nmeas, g.ncon);
+    let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
+    let reference = gamma_opt(&g.sys(), g.nmeas(), g.ncon());
     assert!(reference > 1e5 && reference < 1e6, "γ_opt = {reference}");
 
     // States reversed and interleaved: x = T x̃ with T a permutation.
-    let n = g.plant.nstates();
+    let n = g.sys().nstates();
     let perm: Vec<usize> = (0..n).map(|k| (k * 5 + 3) % n).collect();
     let mut sorted = perm.clone();
     sorted.sort_unstable();
@@ -60,16 +60,16 @@ fn paper_plant_gamma_opt_is_invariant() {
     let t = Matrix::from_fn(n, n, |i, j| if perm[j] == i { 1.0 } else { 0.0 });
     assert_same(
         reference,
-        gamma_opt(&g.plant.similarity(&t).unwrap(), g.nmeas, g.ncon),
+        gamma_opt(&g.sys().similarity(&t).unwrap(), g.nmeas(), g.ncon()),
         "states permuted",
     );
 
     // Controls scaled by 7, measurements by 1/3 (u = 7 ũ, ỹ = y/3): the controller absorbs both.
-    let (nin, nout) = (g.plant.ninputs(), g.plant.noutputs());
+    let (nin, nout) = (g.sys().ninputs(), g.sys().noutputs());
     let input = Matrix::from_fn(nin, nin, |i, j| {
         if i != j {
             0.0
-        } else if i >= nin - g.ncon {
+        } else if i >= nin - g.ncon() {
             7.0
         } else {
             1.0
@@ -78,20 +78,24 @@ fn paper_plant_gamma_opt_is_invariant() {
     let output = Matrix::from_fn(nout, nout, |i, j| {
         if i != j {
             0.0
-        } else if i >= nout - g.nmeas {
+        } else if i >= nout - g.nmeas() {
             1.0 / 3.0
         } else {
             1.0
         }
     });
     let scaled = StateSpace::new(
-        g.plant.a().clone(),
-        g.plant.b() * &input,
-        &output * g.plant.c(),
-        &output * g.plant.d() * &input,
+        g.sys().a().clone(),
+        g.sys().b() * &input,
+        &output * g.sys().c(),
+        &output * g.sys().d() * &input,
     )
     .unwrap();
-    assert_same(reference, gamma_opt(&scaled, g.nmeas, g.ncon), "channels scaled");
+    assert_same(
+        reference,
+        gamma_opt(&scaled, g.nmeas(), g.ncon()),
+        "channels scaled",
+    );
 }
 
 #[test]
@@ -101,8 +105,8 @@ fn weights_written_differently_give_the_same_gamma_opt() {
         let PlantSpec::MbPdHinf(spec) = &design.file.plant else {
             unreachable!()
         };
-        let g = spec.design(&model).unwrap().generalized;
-        gamma_opt(&g.plant, g.nmeas, g.ncon)
+        let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
+        gamma_opt(&g.sys(), g.nmeas(), g.ncon())
     };
     // The same transfer functions, gains moved between the factor and the polynomials:
     // 1000 (0.0001 s + 1)/(0.5 s + 1) = 0.2 (s + 10000)/(s + 2);
@@ -134,10 +138,10 @@ fn weights_written_differently_give_the_same_gamma_opt() {
     let PlantSpec::MbPdHinf(spec) = &other.file.plant else {
         unreachable!()
     };
-    let g = spec.design(&model).unwrap().generalized;
+    let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
     assert_same(
         reference,
-        gamma_opt(&g.plant, g.nmeas, g.ncon),
+        gamma_opt(&g.sys(), g.nmeas(), g.ncon()),
         "weights rewritten",
     );
 }

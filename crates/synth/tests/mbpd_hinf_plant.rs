@@ -4,13 +4,11 @@
 use std::path::Path;
 
 use faer::{Mat, c64};
+use formats::physical::PlantDescription;
+use formats::weights::{ScalarWeight, WeightBlock, WeightError, WeightErrorKind};
 use lti::interconnect::{append, parallel, series};
 use lti::{Matrix, StateSpace};
-use synth::mbpd_hinf::{
-    GeneralizedPlant, HinfWeights, MbPdHinfError, MbPdHinfSpec, error_dynamics, generalized_plant,
-};
-use synth::physical::PlantDescription;
-use synth::weights::{ScalarWeight, WeightBlock};
+use synth::mbpd_hinf::{HinfWeights, MbPdHinfError, MbPdHinfSpec, error_dynamics, generalized_plant};
 
 const N: usize = 2;
 const KP: [f64; N] = [0.00205, 0.003];
@@ -200,18 +198,18 @@ fn error_dynamics_are_18_with_state_e_then_e_dot() {
 fn plant_with_paper_weights_equals_the_block_diagram() {
     let weights = paper_weights();
     let p = generalized_plant(&KP, &KD, &weights.check(N).unwrap()).unwrap();
-    assert_eq!((p.nmeas, p.ncon), (4, 2));
+    assert_eq!((p.nmeas(), p.ncon()), (4, 2));
     // 4 error states, W_d static, W_n 4, W_u 2, W_e 4: the 14-state plant.
-    assert_eq!(p.plant.nstates(), 14);
-    assert_eq!((p.plant.ninputs(), p.plant.noutputs()), (8, 10));
-    assert_same_transfer(&p.plant, &block_diagram(&weights));
+    assert_eq!(p.sys().nstates(), 14);
+    assert_eq!((p.sys().ninputs(), p.sys().noutputs()), (8, 10));
+    assert_same_transfer(&p.sys(), &block_diagram(&weights));
 }
 
 #[test]
 fn plant_with_distinct_dynamic_weights_equals_the_block_diagram() {
     let weights = distinct_weights();
     let p = generalized_plant(&KP, &KD, &weights.check(N).unwrap()).unwrap();
-    assert_same_transfer(&p.plant, &block_diagram(&weights));
+    assert_same_transfer(&p.sys(), &block_diagram(&weights));
 }
 
 #[test]
@@ -227,7 +225,9 @@ fn control_enters_with_the_plus_sign_of_13() {
         w_d: unit(2),
         w_n: unit(4),
     };
-    let GeneralizedPlant { plant, .. } = generalized_plant(&KP, &KD, &weights.check(N).unwrap()).unwrap();
+    let plant = generalized_plant(&KP, &KD, &weights.check(N).unwrap())
+        .unwrap()
+        .into_sys();
     for omega in FREQUENCIES {
         let s = c64::new(0.0, omega);
         let expected = c64::new(1.0, 0.0) / (s * s + s * KD[0] + KP[0]);
@@ -247,7 +247,7 @@ fn control_enters_with_the_plus_sign_of_13() {
 #[test]
 fn partition_is_the_hinfsyn_one() {
     let p = generalized_plant(&KP, &KD, &paper_weights().check(N).unwrap()).unwrap();
-    let parts = lti::interconnect::Partition::of(&p.plant, p.nmeas, p.ncon).unwrap();
+    let parts = lti::interconnect::Partition::of(&p.sys(), p.nmeas(), p.ncon()).unwrap();
     assert_eq!((parts.nw(), parts.nz()), (6, 6));
     // D22 = 0, D12 = [W_u(∞); 0] = [1000·I₂; 0], D21 = [0 W_n(∞)] = [0 1000·I₄].
     assert_eq!(parts.d22, Matrix::zeros(4, 2));
@@ -266,13 +266,11 @@ fn wrong_weight_sizes_are_errors_naming_the_weight() {
         weight: ScalarWeight::Gain(1.0),
     };
     match weights.check(N) {
-        Err(MbPdHinfError::WeightSize {
+        Err(WeightError {
             name,
-            expected,
-            found,
-            ..
-        }) => assert_eq!((name, expected, found), ("W_e", 4, 2)),
-        other => panic!("expected WeightSize, got {other:?}"),
+            reason: WeightErrorKind::Size { expected, found, .. },
+        }) => assert_eq!((name.as_str(), expected, found), ("W_e", 4, 2)),
+        other => panic!("expected a size error, got {other:?}"),
     }
     let mut weights = paper_weights();
     weights.w_n = WeightBlock::Repeat {
@@ -284,10 +282,7 @@ fn wrong_weight_sizes_are_errors_naming_the_weight() {
         },
     };
     let err = weights.check(N).unwrap_err();
-    assert!(
-        matches!(&err, MbPdHinfError::Weight(w) if w.name == "W_n"),
-        "{err}"
-    );
+    assert_eq!(err.name, "W_n", "{err}");
     assert!(matches!(
         generalized_plant(&KP, &KD[..1], &paper_weights().check(N).unwrap()),
         Err(MbPdHinfError::GainLength { kp: 2, kd: 1 })
@@ -307,10 +302,11 @@ fn spec_from_ron_designs_the_papers_plant() {
     )"#;
     let spec: MbPdHinfSpec = ron::from_str(text).unwrap();
     let design_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/mbpd_hinf.ron");
-    let plant: PlantDescription = spec.mbpd.load_plant(&design_file).unwrap();
-    let d = spec.design(&plant).unwrap();
+    let plant: PlantDescription =
+        formats::PlantDescription::load_for_design(&design_file, &spec.mbpd.physical).unwrap();
+    let d = synth::mbpd_hinf::design(&spec, &plant).unwrap();
     assert!(!d.mbpd.model_coriolis);
-    assert_eq!(d.generalized.plant.nstates(), 14);
+    assert_eq!(d.generalized.sys().nstates(), 14);
     let reference = generalized_plant(&d.mbpd.kp, &d.mbpd.kd, &paper_weights().check(N).unwrap()).unwrap();
     assert_eq!(d.generalized, reference);
     let misspelt = text.replace("w_d:", "w_dist:");

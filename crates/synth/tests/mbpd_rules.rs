@@ -3,8 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use formats::physical::{PhysicalError, PlantDescription};
 use synth::mbpd::{MbPdError, MbPdSpec};
-use synth::physical::{PhysicalError, PlantDescription};
 
 fn plant_file() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/plant.ron")
@@ -53,7 +53,7 @@ fn plant_file_holds_tables_i_and_ii_and_the_slosh_data() {
 #[test]
 fn rules_reproduce_42_to_45_except_the_panel_frequency() {
     let plant = PlantDescription::load(&plant_file()).unwrap();
-    let d = paper_spec().design(&plant).unwrap();
+    let d = synth::mbpd::design(&paper_spec(), &plant).unwrap();
 
     let omega_panel = omega_panel_by_hand();
     let omega_slosh = (K_SLOSH / M_SLOSH).sqrt();
@@ -104,18 +104,21 @@ fn bandwidth_ratio_is_settable_and_below_two_is_an_error_citing_9() {
     let mut spec = paper_spec();
     spec.bandwidth_ratio = 5.0;
     spec.zeta = 0.7;
-    let d = spec.design(&plant).unwrap();
+    let d = synth::mbpd::design(&spec, &plant).unwrap();
     let omega_h = (K_SLOSH / M_SLOSH).sqrt() / 5.0;
     assert!((d.kp[0] - omega_h * omega_h).abs() < 1e-16 && (d.kd[0] - 1.4 * omega_h).abs() < 1e-16);
     for r in [1.99, 0.0, -3.0, f64::NAN] {
         spec.bandwidth_ratio = r;
-        let err = spec.design(&plant).unwrap_err();
+        let err = synth::mbpd::design(&spec, &plant).unwrap_err();
         assert!(matches!(err, MbPdError::BandwidthRatio { .. }));
         assert!(err.to_string().contains("(9)"), "{err}");
     }
     spec.bandwidth_ratio = 2.0;
     spec.zeta = 0.0;
-    assert!(matches!(spec.design(&plant), Err(MbPdError::Damping { .. })));
+    assert!(matches!(
+        synth::mbpd::design(&spec, &plant),
+        Err(MbPdError::Damping { .. })
+    ));
 }
 
 #[test]
@@ -132,7 +135,7 @@ fn spec_defaults_are_the_papers_and_unknown_fields_are_rejected() {
 #[test]
 fn plant_is_loaded_relative_to_the_design_file() {
     let design_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/mbpd.ron");
-    let p = paper_spec().load_plant(&design_file).unwrap();
+    let p = formats::PlantDescription::load_for_design(&design_file, &paper_spec().physical).unwrap();
     assert_eq!(p, PlantDescription::load(&plant_file()).unwrap());
 }
 

@@ -377,12 +377,20 @@ fn invalid_inputs_are_typed_errors() {
 }
 
 #[test]
-fn serde_round_trip() {
+fn controller_file_record_round_trip() {
     let psm = Psm::fit(&rank_data(8, 4, 50, 41), &PsmOptions::default()).unwrap();
-    let text = ron::to_string(&psm).unwrap();
-    let back: Psm = ron::from_str(&text).unwrap();
+    let text = ron::to_string(&psm.record()).unwrap();
+    let back: formats::PsmRecord = ron::from_str(&text).unwrap();
     assert_eq!(back.order, psm.order);
     assert_eq!(back.directions.len(), 4);
+    assert_eq!(
+        (&back.means, &back.scales, &back.constant_components),
+        (&psm.means, &psm.scales, &psm.constant_components)
+    );
+    assert_eq!(
+        (&back.directions, &back.lower, &back.upper),
+        (&psm.directions, &psm.lower, &psm.upper)
+    );
     for (a, b) in back.singular_values.iter().zip(&psm.singular_values) {
         assert!((a - b).abs() <= 1e-15 * a.abs());
     }

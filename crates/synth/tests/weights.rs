@@ -2,8 +2,8 @@
 //! gains at DC / ω / high frequency against the closed forms, and the error cases.
 
 use faer::c64;
+use formats::weights::{ScalarWeight, WeightBlock, WeightError, WeightErrorKind};
 use lti::RationalError;
-use synth::weights::{ScalarWeight, WeightBlock, WeightError, WeightErrorKind};
 
 const FREQUENCIES: [f64; 8] = [0.0, 1e-4, 0.0453, 0.3, 2.0, 17.0, 300.0, 1e5];
 

@@ -7,15 +7,6 @@ use crate::{LtiError, Matrix};
 
 pub mod schur;
 
-/// Runs faer sequentially: the matrices of this toolchain are small (tens of rows), where
-/// dispatching to the rayon pool costs more than it gains. Called by the entry points of
-/// synthesis and norm computation; harmless to call repeatedly.
-pub fn use_sequential_linear_algebra() {
-    if faer::get_global_parallelism() != faer::Par::Seq {
-        faer::set_global_parallelism(faer::Par::Seq);
-    }
-}
-
 /// Checks that every entry of `m` is finite.
 pub fn check_finite(name: &str, m: MatRef<'_, f64>) -> Result<(), LtiError> {
     for j in 0..m.ncols() {

@@ -40,7 +40,7 @@ pub const SB10AD_NORM_FACTOR: f64 = 1.1;
 #[derive(Debug, Error)]
 pub enum CompleibError {
     /// The file could not be read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -48,13 +48,13 @@ pub enum CompleibError {
         source: std::io::Error,
     },
     /// The text is not a JSON object (with `Infinity`, `-Infinity`, `NaN` allowed as numbers).
-    #[error("COMPleib data is not a JSON object of plants: {source}")]
+    #[error("COMPleib data is not a JSON object of plants")]
     Json {
         /// The parser's error (line and column).
         source: serde_json::Error,
     },
     /// A plant's entry has a missing, unknown or mistyped field.
-    #[error("plant {plant}: {source}")]
+    #[error("plant {plant}")]
     Entry {
         /// The plant's name.
         plant: String,
@@ -62,7 +62,7 @@ pub enum CompleibError {
         source: serde_json::Error,
     },
     /// A matrix of a plant has the wrong shape or a non-finite entry.
-    #[error("plant {plant}: {source}")]
+    #[error("plant {plant}")]
     Matrix {
         /// The plant's name.
         plant: String,

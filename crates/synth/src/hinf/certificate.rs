@@ -7,81 +7,11 @@
 
 use lti::interconnect::lft_lower;
 use lti::{HinfNormOptions, StateSpace, hinf_norm};
-use serde::{Deserialize, Serialize};
 
 use super::options::CERTIFICATE_SLACK;
 use super::riccati_pair::RiccatiPair;
 
-/// How the delivered controller was built.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum ControllerRoute {
-    /// The central controller of the Riccati solutions at the delivered γ.
-    #[default]
-    Central,
-    /// The H2 (LQG) controller, delivered at its own closed-loop norm because no central
-    /// controller passed its certificate.
-    H2,
-}
-
-/// What was verified about a delivered controller, with the numbers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Certificate {
-    /// The γ the controller was designed for.
-    pub gamma: f64,
-    /// γ_opt from the bracket (its feasible end).
-    pub gamma_opt: f64,
-    /// The infeasible end of the bracket: no γ at or below it is achievable.
-    #[serde(default)]
-    pub gamma_lower: f64,
-    /// What proves [`Self::gamma_lower`].
-    #[serde(default)]
-    pub gamma_lower_reason: String,
-    /// γ_opt is 0 to working precision: the search stopped at the floor
-    /// ([`super::options::GAMMA_FLOOR_REL`] times the plant's scale), which is feasible.
-    #[serde(default)]
-    pub gamma_opt_is_zero: bool,
-    /// How the controller was built.
-    #[serde(default)]
-    pub route: ControllerRoute,
-    /// `max Re λ` of the closed loop `P ⋆ K` (must be negative).
-    pub closed_loop_abscissa: f64,
-    /// Decoupled blocks the closed loop was checked in (its norm is the largest block's).
-    #[serde(default)]
-    pub closed_loop_blocks: usize,
-    /// `‖P ⋆ K‖∞` by the level-set method (an attained value).
-    pub closed_loop_hinf_norm: f64,
-    /// Upper bound of `‖P ⋆ K‖∞` from the same computation.
-    pub closed_loop_hinf_norm_upper: f64,
-    /// Frequency (rad/s) of the closed-loop peak (`inf` for the high-frequency limit).
-    pub peak_frequency: f64,
-    /// `closed_loop_hinf_norm / gamma` (must be at most `1 + 1e-6`).
-    pub norm_over_gamma: f64,
-    /// Relative residual of the bounded-real Riccati equation of `P ⋆ K` at `γ (1 + 1e-6)`,
-    /// whose stabilising solution proves `‖P ⋆ K‖∞ < γ (1 + 1e-6)` independently of the
-    /// level-set computation.
-    pub bounded_real_residual: f64,
-    /// Spectral abscissa of the bounded-real closed-loop matrix (negative).
-    pub bounded_real_abscissa: f64,
-    /// Relative residual of the X∞ Riccati equation at γ.
-    pub x_residual: f64,
-    /// Relative residual of the Y∞ Riccati equation at γ.
-    pub y_residual: f64,
-    /// Condition estimate of the X∞ Riccati equation.
-    pub x_condition: f64,
-    /// Condition estimate of the Y∞ Riccati equation.
-    pub y_condition: f64,
-    /// Condition number of the X∞ invariant-subspace basis.
-    pub x_basis_condition: f64,
-    /// Condition number of the Y∞ invariant-subspace basis.
-    pub y_basis_condition: f64,
-    /// Smallest eigenvalue of X∞.
-    pub x_min_eig: f64,
-    /// Smallest eigenvalue of Y∞.
-    pub y_min_eig: f64,
-    /// `ρ(X∞Y∞)/γ²`.
-    pub rho_xy_over_gamma2: f64,
-}
+pub use formats::{ControllerRoute, HinfCertificate};
 
 /// What [`check_closed_loop`] verified.
 pub(crate) struct ClosedLoopCheck {
@@ -209,7 +139,7 @@ pub(crate) fn certify(
     route: ControllerRoute,
     bracket: &Bracketed,
     norm_rel_tol: f64,
-) -> Result<Certificate, String> {
+) -> Result<HinfCertificate, String> {
     let norm_options = HinfNormOptions {
         rel_tol: norm_rel_tol,
         ..Default::default()
@@ -221,7 +151,7 @@ pub(crate) fn certify(
         brl,
         blocks,
     } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options)?;
-    Ok(Certificate {
+    Ok(HinfCertificate {
         gamma,
         gamma_opt: bracket.gamma_opt,
         gamma_lower: bracket.gamma_lower,

@@ -21,7 +21,7 @@
 //!
 //! A plant whose optimum is 0 (or below [`GAMMA_FLOOR_REL`] times the plant's scale, see
 //! [`plant_scale`]) gets its controller at that floor, with
-//! [`Certificate::gamma_opt_is_zero`] set.
+//! [`HinfCertificate::gamma_opt_is_zero`] set.
 
 mod assumptions;
 pub mod bracket;
@@ -42,8 +42,8 @@ use lti::{HinfNormOptions, StateSpace, hinf_norm};
 
 use bracket::{Bracket, LowerReason, Next, Outcome};
 use certificate::{Bracketed, certify};
-pub use certificate::{Certificate, ControllerRoute};
 pub(crate) use certificate::{ClosedLoopCheck, check_closed_loop};
+pub use certificate::{ControllerRoute, HinfCertificate};
 pub use error::HinfError;
 use normalize::Normalized;
 use options::{BOUND_INSET, validate};
@@ -96,7 +96,7 @@ pub struct HinfDesign {
     /// Every γ tested, in order (search, then delivery).
     pub steps: Vec<GammaStep>,
     /// The certificate.
-    pub certificate: Certificate,
+    pub certificate: HinfCertificate,
 }
 
 /// Most levels one search may test (a bisection over 24 decades to 1e-14 needs about 60).
@@ -129,7 +129,6 @@ pub fn synthesize(
     ncon: usize,
     options: &HinfOptions,
 ) -> Result<HinfDesign, HinfError> {
-    lti::linalg::use_sequential_linear_algebra();
     validate(options)?;
     if let Some(blocks) = lti::blocks::plant_blocks(plant, nmeas, ncon)
         && let Some(design) = synthesize_blocks(plant, nmeas, ncon, &blocks, options)?

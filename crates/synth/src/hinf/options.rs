@@ -1,40 +1,9 @@
 //! Settings of the γ-iteration (the `hinf:` section of a design file) and the tolerances of
 //! the search, each named and explained.
 
-use serde::{Deserialize, Serialize};
+pub use formats::HinfOptions;
 
 use super::HinfError;
-
-/// Settings of the γ-iteration (the `hinf:` section of a design file).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct HinfOptions {
-    /// Relative tolerance of the bracket on γ_opt (default 1e-6): the search stops when
-    /// `γ_hi/γ_lo − 1 ≤ gamma_rel_tol`.
-    pub gamma_rel_tol: f64,
-    /// Optional search range `(γ_min, γ_max)`.
-    pub gamma_range: Option<(f64, f64)>,
-    /// Relative back-off of the delivered controller above γ_opt (default 0.01, as
-    /// RobustAndOptimalControl.jl's `γrel = 1.01`): near γ_opt the central controller has
-    /// very fast poles and an ill-conditioned `I − γ⁻²Y∞X∞`.
-    pub gamma_backoff: f64,
-    /// How many times the back-off may be doubled when a certificate fails (default 8).
-    pub max_raises: u32,
-    /// Relative tolerance of the certificate's H∞ norm (default 1e-9).
-    pub norm_rel_tol: f64,
-}
-
-impl Default for HinfOptions {
-    fn default() -> Self {
-        Self {
-            gamma_rel_tol: 1e-6,
-            gamma_range: None,
-            gamma_backoff: 0.01,
-            max_raises: 8,
-            norm_rel_tol: 1e-9,
-        }
-    }
-}
 
 /// Relative slack of the certificate: `‖P ⋆ K‖∞ ≤ γ (1 + CERTIFICATE_SLACK)`.
 pub const CERTIFICATE_SLACK: f64 = 1e-6;

@@ -43,12 +43,11 @@ use lti::interconnect::{Partition, lft_lower};
 use lti::{HinfNormOptions, StateSpace};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;
-use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::hinf::normalize::{Normalized, normalize};
 use crate::hinf::{HinfError, HinfOptions};
-use crate::sdp::{LmiMargin, Problem, SdpReport, SdpSettings, SdpStatus};
+use crate::sdp::{Problem, SdpReport, SdpStatus};
 use lmi::{Coordinates, Gamma, Variables};
 
 /// Errors of polytopic synthesis.
@@ -153,61 +152,7 @@ pub enum LpvError {
     },
 }
 
-/// Settings of polytopic synthesis (the `lpv:` section of a design file).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct LpvOptions {
-    /// Relative tolerance of γ_lmi (default 1e-6): after the γ minimisation, bisection on
-    /// the centring test between the lower end (see `vertex_lower_bound`) and the confirmed
-    /// minimised γ.
-    pub gamma_rel_tol: f64,
-    /// Relative back-off of the delivered γ above the LMI optimum (default 0.02).
-    pub gamma_backoff: f64,
-    /// How many times the back-off may be doubled when a certificate fails (default 6).
-    pub max_raises: u32,
-    /// ε of the objective γ + ε (tr R + tr S) of the γ problem, in the scaled problem
-    /// (default 0: the bound on R and S keeps the problem bounded, and any ε > 0 biases γ).
-    pub trace_weight: f64,
-    /// β of the bounds R ⪯ β I, S ⪯ β I, in the scaled problem (default 1e8).
-    pub variable_bound: f64,
-    /// Bound on the spectral norm of the vertex controllers' changed variables
-    /// `[Â B̂; Ĉ D̂]` in the scaled problem, per unit of (1 + ‖R‖_F)(1 + ‖S‖_F) (default 1e4).
-    pub controller_bound: f64,
-    /// Random interior points of the polytope at which blended closed loops are checked
-    /// (default 64).
-    pub interior_points: usize,
-    /// The performance scale γ₀ of step 1, when given; default: the largest vertex Riccati
-    /// γ_opt (1 when the Riccati route fails at every vertex).
-    pub gamma_scale: Option<f64>,
-    /// Balance the states before the LMI solve (see `balance`; default true).
-    pub balance_states: bool,
-    /// Narrow γ from the largest vertex Riccati γ_opt, a lower bound to the Riccati
-    /// bisection's tolerance of 1e-6 (default true);
-    /// with false, from a level the LMI centring tests themselves call infeasible, so that
-    /// γ_lmi comes from the LMIs alone (an independent route to compare with the Riccati
-    /// γ_opt). Without any vertex γ_opt the LMI tests are used either way.
-    pub vertex_lower_bound: bool,
-    /// The SDP solver's settings.
-    pub sdp: SdpSettings,
-}
-
-impl Default for LpvOptions {
-    fn default() -> Self {
-        Self {
-            gamma_rel_tol: 1e-6,
-            gamma_backoff: 0.02,
-            max_raises: 6,
-            trace_weight: 0.0,
-            variable_bound: 1e8,
-            controller_bound: 1e4,
-            interior_points: 64,
-            gamma_scale: None,
-            balance_states: true,
-            vertex_lower_bound: true,
-            sdp: SdpSettings::default(),
-        }
-    }
-}
+pub use formats::LpvOptions;
 
 /// A polytopic generalized plant: vertex plants with one partition.
 #[derive(Debug, Clone)]
@@ -220,58 +165,19 @@ pub struct PolytopicPlant {
     pub ncon: usize,
 }
 
-/// What was verified at one vertex.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct VertexCertificate {
-    /// `max Re λ` of the vertex closed loop (negative).
-    pub closed_loop_abscissa: f64,
-    /// Its H∞ norm by the level-set method.
-    pub closed_loop_hinf_norm: f64,
-    /// Frequency of the peak (rad/s).
-    pub peak_frequency: f64,
-    /// norm / γ (at most 1 + 1e-6).
-    pub norm_over_gamma: f64,
-    /// Relative residual of the bounded-real Riccati equation at γ (1 + 1e-6).
-    pub bounded_real_residual: f64,
-    /// The bounded-real LMI with the common X_cl at this vertex (min eigenvalue of its
-    /// negative, > 0 when it holds), computed from the realizations.
-    pub common_lyapunov: LmiMargin,
-    /// Riccati γ_opt of this vertex alone (a lower bound of γ; NaN where the Riccati route
-    /// failed).
-    pub vertex_gamma_opt: f64,
+impl PolytopicPlant {
+    /// The polytope of `vertices`, in the partition of the first (checked against the others
+    /// by the synthesis).
+    pub fn of(vertices: &[lti::Partitioned]) -> Self {
+        Self {
+            vertices: vertices.iter().map(|p| p.sys().clone()).collect(),
+            nmeas: vertices.first().map_or(0, lti::Partitioned::nmeas),
+            ncon: vertices.first().map_or(0, lti::Partitioned::ncon),
+        }
+    }
 }
 
-/// What was verified about a set of vertex controllers.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PolytopicCertificate {
-    /// The delivered γ.
-    pub gamma: f64,
-    /// The LMI optimum γ_lmi (unscaled).
-    pub gamma_lmi: f64,
-    /// max over vertices of the Riccati γ_opt: γ_lmi ≥ this (0 when the Riccati route failed at
-    /// every vertex).
-    pub gamma_vertex_max: f64,
-    /// The performance scale γ₀ of step 1.
-    pub gamma_scale: f64,
-    /// Number of LMIs in the γ problem, 2^(l+1) + 1 (plus the two bounds on R and S).
-    pub lmi_count: usize,
-    /// The γ LMI problem as solved.
-    pub gamma_problem: SdpReport,
-    /// The centring problem at the delivered γ.
-    pub centring_problem: SdpReport,
-    /// Condition number of the common X_cl.
-    pub lyapunov_condition: f64,
-    /// Per vertex.
-    pub vertices: Vec<VertexCertificate>,
-    /// Random interior points checked.
-    pub interior_points: usize,
-    /// Largest closed-loop spectral abscissa over them (negative).
-    pub interior_max_abscissa: f64,
-    /// Largest bounded-real LMI eigenvalue with X_cl over them (negative).
-    pub interior_max_lyapunov_eigenvalue: f64,
-}
+pub use formats::{PolytopicCertificate, VertexCertificate};
 
 /// A certified set of vertex controllers.
 #[derive(Debug, Clone)]
@@ -450,7 +356,6 @@ pub fn synthesize_polytopic_reporting(
     options: &LpvOptions,
     progress: Progress<'_>,
 ) -> Result<PolytopicDesign, LpvError> {
-    lti::linalg::use_sequential_linear_algebra();
     validate(options)?;
     // Bad input is reported once, before any solve.
     partitions(plant)?;

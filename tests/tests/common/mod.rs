@@ -2,13 +2,13 @@
 
 use std::path::{Path, PathBuf};
 
+use formats::ControllerFile;
 use sim::run::Setup;
 use sim::scenario::Scenario;
-use synth::controller_file::ControllerFile;
 
 /// The repository's `designs/` directory.
 pub fn designs() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../designs")
 }
 
 /// The repository's scenario.
@@ -18,6 +18,6 @@ pub fn setup() -> Setup {
 
 /// The controller of `designs/<name>.ron`, synthesised in memory.
 pub fn controller(name: &str) -> ControllerFile {
-    let design = synth::design::Design::load(&designs().join(format!("{name}.ron"))).unwrap();
+    let design = formats::Design::load(&designs().join(format!("{name}.ron"))).unwrap();
     synth::pipeline::synthesize_design(&design).unwrap()
 }

@@ -1,20 +1,49 @@
 //! Controller files (`controllers/<name>.controller.ron`): the realization(s), the plant they
 //! were designed for and the certificate, written atomically and only once certified.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::design::parse_ron;
-use crate::error::SynthError;
-use crate::hinf::Certificate;
-use crate::matrix_rows::MatrixRows;
-use crate::mbpd::MbPdDesign;
-use crate::physical::PlantDescription;
+pub use crate::design::PartitionedPlant;
 
-/// Format tag of controller files.
-pub const FORMAT: &str = "ffsms-controller/1";
+use crate::certificate::{HinfCertificate, PolytopicCertificate};
+use crate::error::{FormatError, io};
+use crate::matrix_rows::MatrixRows;
+use crate::physical::PlantDescription;
+use crate::psm::PsmRecord;
+use crate::ron_text::{locate_field, parse_ron, write_ron_atomically};
+use crate::specs::MbPdDesign;
+
+/// Format tag of controller files. Version 2 holds the certificate records of
+/// [`crate::certificate`] and the [`Toolchain`] that wrote the file.
+pub const FORMAT: &str = "ffsms-controller/2";
+
+/// The build of the toolchain that wrote a controller file: part of its cache key, so that
+/// a controller is synthesised again after an upgrade, and the same on every machine for
+/// the same commit (the nodes of a cluster agree).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Toolchain {
+    /// The crates' version.
+    pub version: String,
+    /// The git commit the build was made from, when it was known at build time.
+    pub commit: Option<String>,
+    /// `rustc --version` of the compiler that built it.
+    pub rustc: String,
+}
+
+impl Toolchain {
+    /// This build.
+    pub fn this() -> Self {
+        let commit = env!("FORMATS_GIT_COMMIT");
+        Self {
+            version: env!("CARGO_PKG_VERSION").into(),
+            commit: (!commit.is_empty()).then(|| commit.to_string()),
+            rustc: env!("FORMATS_RUSTC_VERSION").into(),
+        }
+    }
+}
 
 /// A controller file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -26,8 +55,8 @@ pub struct ControllerFile {
     pub name: String,
     /// SHA-256 of the design file (and the files it refers to).
     pub design_hash: String,
-    /// Version of the toolchain that wrote it.
-    pub toolchain_version: String,
+    /// The toolchain that wrote it.
+    pub toolchain: Toolchain,
     /// How long the synthesis took, in seconds.
     pub synthesis_time_s: f64,
     /// The controller.
@@ -145,7 +174,7 @@ pub struct PolytopicController {
     /// The vertices, k = 0 … 2^m − 1.
     pub vertices: Vec<VertexEntry>,
     /// What was verified.
-    pub certificate: crate::lpv::PolytopicCertificate,
+    pub certificate: PolytopicCertificate,
 }
 
 /// The LPV/H∞ law's data: the PSM map ρ → θ with its box, the vertex controllers and the
@@ -156,7 +185,7 @@ pub struct LpvHinfController {
     /// The nominal physical parameters (Tables I–II, slosh, h_cm).
     pub model: PlantDescription,
     /// The PSM reduction: singular values, reconstruction error, map and box.
-    pub psm: crate::psm::Psm,
+    pub psm: PsmRecord,
     /// θ at each vertex.
     pub vertex_theta: Vec<Vec<f64>>,
     /// The vertex controllers with their plants and certificate.
@@ -194,20 +223,17 @@ impl Realization {
     }
 }
 
-/// A generalized plant with its partition, as in a `StateSpace` design file.
-pub use crate::design::GeneralizedPlant as PartitionedPlant;
-
 impl PartitionedPlant {
     /// Copy of a plant.
-    pub fn of(p: &lti::StateSpace, nmeas: usize, ncon: usize) -> Self {
-        let r = Realization::of(p);
+    pub fn of(p: &lti::Partitioned) -> Self {
+        let r = Realization::of(p.sys());
         Self {
             a: r.a,
             b: r.b,
             c: r.c,
             d: r.d,
-            nmeas,
-            ncon,
+            nmeas: p.nmeas(),
+            ncon: p.ncon(),
         }
     }
 }
@@ -259,58 +285,51 @@ pub struct HinfController {
     /// The generalized plant.
     pub plant: PartitionedPlant,
     /// What was verified.
-    pub certificate: Certificate,
+    pub certificate: HinfCertificate,
+}
+
+/// Just the format tag, read before the whole file so that a file of another version gets
+/// [`FormatError::OutdatedFormat`] rather than a parse error about its fields.
+#[derive(Deserialize)]
+struct FormatTag {
+    format: String,
 }
 
 impl ControllerFile {
-    /// Reads a controller file, checking its format tag.
-    pub fn load(path: &Path) -> Result<Self, SynthError> {
-        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+    /// Reads a controller file, checking its format tag first.
+    pub fn load(path: &Path) -> Result<Self, FormatError> {
+        let source = std::fs::read_to_string(path).map_err(io(path))?;
+        let tag: Result<FormatTag, _> = ron::Options::default()
+            .with_default_extension(crate::ron_text::ron_extensions())
+            .from_str(&source);
+        if let Ok(tag) = tag
+            && tag.format != FORMAT
+        {
+            return Err(FormatError::OutdatedFormat {
+                path: path.to_path_buf(),
+                found: tag.format,
+                expected: FORMAT,
+            });
+        }
         let file: Self = parse_ron(path, &source)?;
         if file.format != FORMAT {
-            return Err(SynthError::Invalid {
+            return Err(FormatError::Invalid {
                 path: path.to_path_buf(),
-                position: crate::design::locate_field(&source, "format"),
+                position: locate_field(&source, "format"),
                 field: "format".into(),
-                message: format!(
-                    "format {:?} is not {FORMAT:?}: re-synthesise the controller with this toolchain",
-                    file.format
-                ),
+                message: format!("{:?} is not {FORMAT:?}", file.format),
             });
         }
         Ok(file)
     }
 
+    /// The path of `<name>.controller.ron` in `dir`.
+    pub fn path_in(dir: &Path, name: &str) -> PathBuf {
+        dir.join(format!("{name}.controller.ron"))
+    }
+
     /// Writes `dir/<name>.controller.ron` atomically (temporary file, then rename).
-    pub fn write(&self, dir: &Path) -> Result<PathBuf, SynthError> {
-        let io = |path: &Path| {
-            let path = path.to_path_buf();
-            move |source| SynthError::Io { path, source }
-        };
-        std::fs::create_dir_all(dir).map_err(io(dir))?;
-        let path = dir.join(format!("{}.controller.ron", self.name));
-        let text = ron::ser::to_string_pretty(
-            self,
-            ron::ser::PrettyConfig::default()
-                .struct_names(false)
-                .compact_arrays(true)
-                .extensions(crate::design::ron_extensions()),
-        )
-        .map_err(|e| SynthError::Io {
-            path: path.clone(),
-            source: std::io::Error::other(e.to_string()),
-        })?;
-        let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(io(dir))?;
-        tmp.write_all(text.as_bytes()).map_err(io(&path))?;
-        tmp.write_all(b"\n").map_err(io(&path))?;
-        tmp.as_file().sync_all().map_err(io(&path))?;
-        tmp.persist(&path).map_err(|e| SynthError::Io {
-            path: path.clone(),
-            source: e.error,
-        })?;
-        Ok(path)
+    pub fn write(&self, dir: &Path) -> Result<PathBuf, FormatError> {
+        write_ron_atomically(self, &Self::path_in(dir, &self.name))
     }
 }

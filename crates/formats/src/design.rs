@@ -20,16 +20,14 @@
 
 use std::path::{Path, PathBuf};
 
-use lti::StateSpace;
+use lti::{Partitioned, StateSpace};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Position, ShapeMismatch, SynthError};
-use crate::hinf::HinfOptions;
-use crate::lpv::{LpvOptions, PolytopicPlant};
-use crate::lpv_hinf::LpvHinfSpec;
+use crate::error::{FormatError, ShapeMismatch};
 use crate::matrix_rows::MatrixRows;
-use crate::mbpd::MbPdSpec;
-use crate::mbpd_hinf::MbPdHinfSpec;
+use crate::options::{HinfOptions, LpvOptions};
+use crate::ron_text::{locate_field, locate_field_occurrence, parse_ron};
+use crate::specs::{LpvHinfSpec, MbPdHinfSpec, MbPdSpec};
 
 /// A design file.
 #[derive(Debug, Clone, Deserialize)]
@@ -51,7 +49,7 @@ pub struct DesignFile {
 #[derive(Debug, Clone, Deserialize)]
 pub enum PlantSpec {
     /// A generalized plant given directly (like `hinfsyn(P, nmeas, ncon)`).
-    StateSpace(GeneralizedPlant),
+    StateSpace(PartitionedPlant),
     /// The model-based PD law (4)–(5) with gains from the rules (6), (9)–(11).
     MbPd(MbPdSpec),
     /// The MB-PD law plus an H∞ term (12), designed on the generalized plant of (13)–(18)
@@ -91,10 +89,11 @@ pub struct VertexPlant {
     pub d: MatrixRows,
 }
 
-/// A generalized plant `P = (A, B, C, D)` with its partition.
+/// A generalized plant `P = (A, B, C, D)` with its partition, as a `StateSpace` design gives
+/// it and as controller files record the plant a controller was designed for.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct GeneralizedPlant {
+pub struct PartitionedPlant {
     /// `A` (n×n).
     pub a: MatrixRows,
     /// `B = [B1 B2]` (n×(nw + ncon)).
@@ -122,8 +121,8 @@ pub struct Design {
 
 impl Design {
     /// Reads and parses a design file.
-    pub fn load(path: &Path) -> Result<Self, SynthError> {
-        let source = std::fs::read_to_string(path).map_err(|source| SynthError::Io {
+    pub fn load(path: &Path) -> Result<Self, FormatError> {
+        let source = std::fs::read_to_string(path).map_err(|source| FormatError::Io {
             path: path.to_path_buf(),
             source,
         })?;
@@ -137,7 +136,7 @@ impl Design {
         Ok(design)
     }
 
-    fn validate_name(&self) -> Result<(), SynthError> {
+    fn validate_name(&self) -> Result<(), FormatError> {
         let name = &self.file.name;
         let ok = !name.is_empty()
             && name
@@ -146,7 +145,7 @@ impl Design {
         if ok {
             Ok(())
         } else {
-            Err(SynthError::Invalid {
+            Err(FormatError::Invalid {
                 path: self.path.clone(),
                 position: locate_field(&self.source, "name"),
                 field: "name".into(),
@@ -158,7 +157,7 @@ impl Design {
     }
 
     /// The generalized plant of a `StateSpace` design, with shapes checked against each other.
-    pub fn generalized_plant(&self, g: &GeneralizedPlant) -> Result<(StateSpace, usize, usize), SynthError> {
+    pub fn generalized_plant(&self, g: &PartitionedPlant) -> Result<Partitioned, FormatError> {
         let n = g.a.nrows();
         let m = g.b.ncols();
         let p = g.c.nrows();
@@ -167,10 +166,10 @@ impl Design {
                      rows: usize,
                      cols: usize,
                      hint: &'static str|
-         -> Result<(), SynthError> {
+         -> Result<(), FormatError> {
             let empty_ok = mat.nrows() == 0 && (rows == 0 || cols == 0);
             if (mat.nrows() != rows || mat.ncols() != cols) && !empty_ok {
-                return Err(SynthError::Shape(Box::new(ShapeMismatch {
+                return Err(FormatError::Shape(Box::new(ShapeMismatch {
                     path: self.path.clone(),
                     position: locate_field(&self.source, field),
                     field: format!("plant.{field}"),
@@ -192,7 +191,7 @@ impl Design {
             m,
             "D has as many rows as C and as many columns as B",
         )?;
-        let invalid = |field: &str, message: String| SynthError::Invalid {
+        let invalid = |field: &str, message: String| FormatError::Invalid {
             path: self.path.clone(),
             position: locate_field(&self.source, field),
             field: format!("plant.{field}"),
@@ -218,26 +217,25 @@ impl Design {
         }
         let ss = StateSpace::from_rows(g.a.rows(), g.b.rows(), g.c.rows(), g.d.rows())
             .map_err(|e| invalid("a", e.to_string()))?;
-        Ok((ss, g.nmeas, g.ncon))
+        Partitioned::new(ss, g.nmeas, g.ncon).map_err(|e| invalid("ncon", e.to_string()))
     }
 
     /// The vertex plants of a `Polytope` design, each checked as a `StateSpace` plant is
     /// (errors name the vertex).
-    pub fn polytopic_plant(&self, spec: &PolytopeSpec) -> Result<PolytopicPlant, SynthError> {
+    pub fn polytope_vertices(&self, spec: &PolytopeSpec) -> Result<Vec<Partitioned>, FormatError> {
         if spec.vertices.is_empty() {
-            return Err(SynthError::Invalid {
+            return Err(FormatError::Invalid {
                 path: self.path.clone(),
                 position: locate_field(&self.source, "vertices"),
                 field: "plant.vertices".into(),
                 message: "no vertices given: list at least one (a, b, c, d)".into(),
             });
         }
-        let vertices = spec
-            .vertices
+        spec.vertices
             .iter()
             .enumerate()
             .map(|(k, v)| {
-                let g = GeneralizedPlant {
+                let g = PartitionedPlant {
                     a: v.a.clone(),
                     b: v.b.clone(),
                     c: v.c.clone(),
@@ -251,37 +249,30 @@ impl Design {
                     let name = field.rsplit('.').next().unwrap_or(field);
                     locate_field_occurrence(&self.source, name, k)
                 };
-                self.generalized_plant(&g)
-                    .map(|(p, _, _)| p)
-                    .map_err(|e| match e {
-                        SynthError::Shape(mut s) => {
-                            s.position = at_vertex(&s.field).or(s.position);
-                            s.field = s.field.replace("plant.", &format!("plant.vertices[{k}]."));
-                            SynthError::Shape(s)
-                        }
-                        // Only a, b, c, d belong to the vertex; nmeas and ncon to the polytope.
-                        SynthError::Invalid {
+                self.generalized_plant(&g).map_err(|e| match e {
+                    FormatError::Shape(mut s) => {
+                        s.position = at_vertex(&s.field).or(s.position);
+                        s.field = s.field.replace("plant.", &format!("plant.vertices[{k}]."));
+                        FormatError::Shape(s)
+                    }
+                    // Only a, b, c, d belong to the vertex; nmeas and ncon to the polytope.
+                    FormatError::Invalid {
+                        path,
+                        position,
+                        field,
+                        message,
+                    } if ["plant.a", "plant.b", "plant.c", "plant.d"].contains(&field.as_str()) => {
+                        FormatError::Invalid {
                             path,
-                            position,
-                            field,
+                            position: at_vertex(&field).or(position),
+                            field: field.replace("plant.", &format!("plant.vertices[{k}].")),
                             message,
-                        } if ["plant.a", "plant.b", "plant.c", "plant.d"].contains(&field.as_str()) => {
-                            SynthError::Invalid {
-                                path,
-                                position: at_vertex(&field).or(position),
-                                field: field.replace("plant.", &format!("plant.vertices[{k}].")),
-                                message,
-                            }
                         }
-                        other => other,
-                    })
+                    }
+                    other => other,
+                })
             })
-            .collect::<Result<Vec<_>, _>>()?;
-        Ok(PolytopicPlant {
-            vertices,
-            nmeas: spec.nmeas,
-            ncon: spec.ncon,
-        })
+            .collect()
     }
 
     /// The physical-parameter file this design refers to, if any (resolved relative to the
@@ -297,12 +288,12 @@ impl Design {
     }
 
     /// SHA-256 of the design file's text and of the files it refers to, as `sha256:<hex>`.
-    pub fn hash(&self) -> Result<String, SynthError> {
+    pub fn hash(&self) -> Result<String, FormatError> {
         use sha2::{Digest, Sha256};
         let mut hasher = Sha256::new();
         hasher.update(self.source.as_bytes());
         if let Some(physical) = self.physical_file() {
-            let bytes = std::fs::read(&physical).map_err(|source| SynthError::Io {
+            let bytes = std::fs::read(&physical).map_err(|source| FormatError::Io {
                 path: physical.clone(),
                 source,
             })?;
@@ -324,72 +315,4 @@ fn matrix_name(field: &str) -> &'static str {
         "c" => "C",
         _ => "D",
     }
-}
-
-/// Parses RON text into `T`, turning errors into [`SynthError::Parse`] with line and column.
-pub fn parse_ron<T: serde::de::DeserializeOwned>(path: &Path, source: &str) -> Result<T, SynthError> {
-    ron::Options::default()
-        .with_default_extension(ron_extensions())
-        .from_str(source)
-        .map_err(|e: ron::error::SpannedError| SynthError::Parse {
-            path: path.to_path_buf(),
-            position: Position {
-                line: e.span.start.line,
-                col: e.span.start.col,
-            },
-            message: format!("{}{}", e.code, hint_for(&e.code)),
-        })
-}
-
-/// The RON extensions our files use: `Kind(field: …)` for enum variants that hold a struct
-/// (instead of `Kind((field: …))`), and `field: value` for optional fields (instead of
-/// `field: Some(value)`).
-pub fn ron_extensions() -> ron::extensions::Extensions {
-    ron::extensions::Extensions::UNWRAP_VARIANT_NEWTYPES | ron::extensions::Extensions::IMPLICIT_SOME
-}
-
-fn hint_for(code: &ron::Error) -> &'static str {
-    match code {
-        ron::Error::NoSuchStructField { .. } => {
-            " (check the spelling; the design file format is in crates/synth/src/design.rs)"
-        }
-        ron::Error::MissingStructField { .. } => " (add the field)",
-        _ => "",
-    }
-}
-
-/// Line and column of the first `field:` in the text (outside comments), for error messages
-/// about values that parsed but do not fit together.
-pub fn locate_field(source: &str, field: &str) -> Option<Position> {
-    locate_field_occurrence(source, field, 0)
-}
-
-/// Line and column of the `occurrence`-th (from 0) `field:` in the text, outside comments:
-/// the fields of the k-th vertex of a `Polytope` design.
-pub fn locate_field_occurrence(source: &str, field: &str, occurrence: usize) -> Option<Position> {
-    let mut seen = 0;
-    for (i, line) in source.lines().enumerate() {
-        let code = line.split("//").next().unwrap_or("");
-        let mut start = 0;
-        while let Some(off) = code[start..].find(field) {
-            let at = start + off;
-            let before_ok = at == 0
-                || !code[..at]
-                    .chars()
-                    .next_back()
-                    .is_some_and(|c| c.is_alphanumeric() || c == '_');
-            let rest = code[at + field.len()..].trim_start();
-            if before_ok && rest.starts_with(':') {
-                if seen == occurrence {
-                    return Some(Position {
-                        line: i + 1,
-                        col: code[..at].chars().count() + 1,
-                    });
-                }
-                seen += 1;
-            }
-            start = at + field.len();
-        }
-    }
-    None
 }

@@ -12,7 +12,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum PhysicalError {
     /// The file cannot be read.
-    #[error("cannot read plant description {path}: {source}")]
+    #[error("cannot read plant description {}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
@@ -20,12 +20,12 @@ pub enum PhysicalError {
         source: std::io::Error,
     },
     /// The file is not a valid plant description (RON syntax, a missing or unknown field).
-    #[error("plant description {path}:{source}")]
+    #[error("plant description {}:{error}", path.display())]
     Parse {
         /// The file.
         path: PathBuf,
-        /// The RON error, with line and column.
-        source: Box<ron::error::SpannedError>,
+        /// The RON error, with line and column (shown in the message, so not a source).
+        error: Box<ron::error::SpannedError>,
     },
     /// The description has another number of bodies than the paper's base and two links.
     #[error(
@@ -36,7 +36,7 @@ pub enum PhysicalError {
         found: usize,
     },
     /// The free-floating model rejects the parameters.
-    #[error("plant description: {0}")]
+    #[error("plant description")]
     Model(#[from] ffsms::ModelError),
     /// A parameter is out of its physical range.
     #[error("plant description: {field} = {value} is invalid: {reason}")]
@@ -115,11 +115,12 @@ impl PlantDescription {
             path: path.to_path_buf(),
             source,
         })?;
-        let plant: Self = ron_options()
+        let plant: Self = ron::Options::default()
+            .with_default_extension(crate::ron_text::ron_extensions())
             .from_str(&text)
-            .map_err(|source| PhysicalError::Parse {
+            .map_err(|error| PhysicalError::Parse {
                 path: path.to_path_buf(),
-                source: Box::new(source),
+                error: Box::new(error),
             })?;
         plant.validate()?;
         Ok(plant)
@@ -213,12 +214,6 @@ pub fn resolve_reference(design_file: &Path, reference: &Path) -> PathBuf {
         Some(dir) if reference.is_relative() => dir.join(reference),
         _ => reference.to_path_buf(),
     }
-}
-
-fn ron_options() -> ron::Options {
-    use ron::extensions::Extensions;
-    ron::Options::default()
-        .with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES | Extensions::IMPLICIT_SOME)
 }
 
 fn invalid(field: String, value: f64, reason: &'static str) -> PhysicalError {

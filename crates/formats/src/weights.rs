@@ -75,6 +75,16 @@ pub enum WeightErrorKind {
         /// The given size.
         size: usize,
     },
+    /// A weight block has the wrong number of diagonal entries for the arm.
+    #[error("{found} diagonal entries, but the arm with {joints} joints needs {expected}")]
+    Size {
+        /// Required size (N for `W_u`, `W_d`; 2N for `W_e`, `W_n`).
+        expected: usize,
+        /// Given size.
+        found: usize,
+        /// Number of joints N.
+        joints: usize,
+    },
     /// Connecting the sections or computing their poles failed.
     #[error("realization failed: {0}")]
     Realization(LtiError),
@@ -370,5 +380,58 @@ impl DiagonalWeight {
             .iter()
             .map(ScalarTransfer::high_frequency_gain)
             .collect()
+    }
+}
+
+/// The four weights of an MB-PD/H∞ design, as written in a design file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HinfWeights {
+    /// `W_u` (N×N) on the control `u∞`.
+    pub w_u: WeightBlock,
+    /// `W_e` (2N×2N) on the error state `E = [e; ė]`.
+    pub w_e: WeightBlock,
+    /// `W_d` (N×N) shaping the disturbance at the control input.
+    pub w_d: WeightBlock,
+    /// `W_n` (2N×2N) shaping the measurement noise.
+    pub w_n: WeightBlock,
+}
+
+/// The four weights, checked and realized.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CheckedWeights {
+    /// `W_u`.
+    pub w_u: DiagonalWeight,
+    /// `W_e`.
+    pub w_e: DiagonalWeight,
+    /// `W_d`.
+    pub w_d: DiagonalWeight,
+    /// `W_n`.
+    pub w_n: DiagonalWeight,
+}
+
+impl HinfWeights {
+    /// Checks each weight under its name (`"W_u"`, `"W_e"`, `"W_d"`, `"W_n"`) and its size
+    /// for an arm with `joints` joints.
+    pub fn check(&self, joints: usize) -> Result<CheckedWeights, WeightError> {
+        let sized = |name: &'static str, block: &WeightBlock, expected: usize| {
+            if block.size() != expected {
+                return Err(WeightError {
+                    name: name.to_string(),
+                    reason: WeightErrorKind::Size {
+                        expected,
+                        found: block.size(),
+                        joints,
+                    },
+                });
+            }
+            block.check(name)
+        };
+        Ok(CheckedWeights {
+            w_u: sized("W_u", &self.w_u, joints)?,
+            w_e: sized("W_e", &self.w_e, 2 * joints)?,
+            w_d: sized("W_d", &self.w_d, joints)?,
+            w_n: sized("W_n", &self.w_n, 2 * joints)?,
+        })
     }
 }

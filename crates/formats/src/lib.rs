@@ -1,0 +1,44 @@
+//! The toolchain's file formats as plain serde data, shared by `synth` (which writes
+//! controller files) and `sim` (which reads them) without either depending on the other.
+//!
+//! - [`design`]: design files (`designs/*.ron`), their hash and their `StateSpace` and
+//!   `Polytope` plants;
+//! - [`specs`], [`options`], [`weights`]: the plant specifications, the settings sections
+//!   and the weighting functions (with their realizations) a design file holds;
+//! - [`physical`]: the plant description (`designs/plant.ron`);
+//! - [`controller_file`], [`certificate`], [`psm`]: controller files, the certificate records
+//!   they carry and the PSM record of LPV/H∞ controllers;
+//! - [`cache`]: whether a controller file can be reused (format, design hash, toolchain);
+//! - [`matrix_rows`], [`ron_text`]: matrices as rows, RON parsing with positions and atomic
+//!   writes.
+//!
+//! A field renamed here changes a file format: bump [`controller_file::FORMAT`] with it.
+
+#![warn(missing_docs)]
+
+pub mod cache;
+pub mod certificate;
+pub mod controller_file;
+pub mod design;
+mod error;
+pub mod matrix_rows;
+pub mod options;
+pub mod physical;
+pub mod psm;
+pub mod ron_text;
+pub mod specs;
+pub mod weights;
+
+pub use certificate::{
+    ControllerRoute, HinfCertificate, LmiMargin, PolytopicCertificate, SdpReport, SdpStatus,
+    VertexCertificate,
+};
+pub use controller_file::{ControllerFile, ControllerKind, FORMAT, Toolchain};
+pub use design::{Design, DesignFile, PartitionedPlant, PlantSpec};
+pub use error::{FormatError, Position, ShapeMismatch};
+pub use matrix_rows::MatrixRows;
+pub use options::{HinfOptions, LpvOptions, Order, PsmOptions, Scaling, SdpSettings};
+pub use physical::{PhysicalError, PlantDescription};
+pub use psm::PsmRecord;
+pub use specs::{ControlSpace, LpvHinfSpec, MbPdDesign, MbPdHinfSpec, MbPdSpec};
+pub use weights::{CheckedWeights, HinfWeights};
