@@ -105,14 +105,16 @@ fn designs_to_controllers_to_report() {
     let setup = Setup::new(Scenario::load(&scenario).unwrap()).unwrap();
 
     // The study reads controller files; it does not synthesise missing ones.
-    let err = sim::study::controllers(&setup, &controllers_dir).unwrap_err();
+    let err =
+        sim::study::controllers(&setup, &controllers_dir, &formats::Toolchain::new("", "")).unwrap_err();
     assert!(err.to_string().contains("no controller file"), "{err}");
     for reference in &setup.scenario.file.designs {
         let design = formats::Design::load(&setup.scenario.resolve(reference)).unwrap();
-        let file = synth::pipeline::synthesize_design(&design).unwrap();
+        let file = synth::pipeline::synthesize_design(&design, &formats::Toolchain::new("", "")).unwrap();
         file.write(&controllers_dir).unwrap();
     }
-    let controllers = sim::study::controllers(&setup, &controllers_dir).unwrap();
+    let controllers =
+        sim::study::controllers(&setup, &controllers_dir, &formats::Toolchain::new("", "")).unwrap();
     assert!(controllers.iter().all(|c| c.controller_path.exists()));
     let names: Vec<&str> = controllers.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names, ["mbpd", "mbpd_hinf", "lpv_hinf"]);

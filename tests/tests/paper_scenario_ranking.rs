@@ -23,7 +23,7 @@ fn errors_rank_as_in_the_paper_and_ideal_lpv_tracks() {
     let setup = Setup::new(Scenario::load(&designs().join("scenario.ron")).unwrap()).unwrap();
     let file = |name: &str| {
         let design = Design::load(&designs().join(format!("{name}.ron"))).unwrap();
-        synth::pipeline::synthesize_design(&design).unwrap()
+        synth::pipeline::synthesize_design(&design, &formats::Toolchain::new("", "")).unwrap()
     };
     let rms = |name: &str, file: &formats::ControllerFile, ideal: bool| {
         let options = RunOptions {

@@ -53,12 +53,12 @@ fn bring_up_to_date(designs: &[PathBuf], dir: &Path, spinner: &ProgressBar) -> a
     let mut synthesised = Vec::new();
     for path in designs {
         let design = Design::load(path)?;
-        let (_, found) = current_controller(&design, dir)?;
+        let (_, found) = current_controller(&design, dir, &crate::toolchain())?;
         if let Err(stale) = found {
             let name = &design.file.name;
             spinner.set_message(format!("synthesising {name} ({stale})"));
             let step = |s: &str| spinner.set_message(format!("synthesising {name}: {s}"));
-            let file = synth::pipeline::synthesize_design_reporting(&design, &step)?;
+            let file = synth::pipeline::synthesize_design_reporting(&design, &crate::toolchain(), &step)?;
             file.write(dir)?;
             synthesised.push(path.clone());
         }
@@ -80,7 +80,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             args.controllers.display()
         )
     })?;
-    let mut controllers = sim::study::controllers(&setup, &args.controllers)
+    let mut controllers = sim::study::controllers(&setup, &args.controllers, &crate::toolchain())
         .with_context(|| format!("reading the controllers in {}", args.controllers.display()))?;
     for c in &mut controllers {
         c.synthesised = synthesised.contains(&c.design_path);

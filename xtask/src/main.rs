@@ -71,6 +71,11 @@ fn main() -> ExitCode {
     }
 }
 
+/// This build of the toolchain, as controller files record it (see `build.rs`).
+fn toolchain() -> formats::Toolchain {
+    formats::Toolchain::new(env!("XTASK_GIT_COMMIT"), env!("XTASK_RUSTC_VERSION"))
+}
+
 /// Lets a closed pipe (`cargo xtask inspect … | head`) end the process quietly, as for any
 /// command-line tool, instead of making `println!` panic: Rust ignores SIGPIPE by default.
 fn restore_default_sigpipe() {

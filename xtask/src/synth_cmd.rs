@@ -28,7 +28,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // LMI syntheses take seconds: a spinner with the current step on a terminal.
     let spinner = crate::step_spinner(args.quiet);
     let progress = |step: &str| spinner.set_message(step.to_string());
-    let file = synth::pipeline::synthesize_design_reporting(&design, &progress);
+    let file = synth::pipeline::synthesize_design_reporting(&design, &crate::toolchain(), &progress);
     spinner.finish_and_clear();
     let file = file?;
     let path = file

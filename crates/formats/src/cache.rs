@@ -38,20 +38,20 @@ impl std::fmt::Display for Stale {
             Self::DesignChanged => write!(f, "the design changed"),
             Self::ToolchainChanged { found } => write!(
                 f,
-                "written by toolchain {} ({}), this is {} ({})",
+                "written by another build of the toolchain ({} at {})",
                 found.version,
-                found.commit.as_deref().unwrap_or("commit unknown"),
-                env!("CARGO_PKG_VERSION"),
-                Toolchain::this().commit.as_deref().unwrap_or("commit unknown"),
+                found.commit.as_deref().unwrap_or("an unknown commit"),
             ),
         }
     }
 }
 
-/// The controller file of `design` in `dir`: its path, and the file when it can be reused.
+/// The controller file of `design` in `dir`: its path, and the file when `toolchain` can reuse
+/// it.
 pub fn current_controller(
     design: &Design,
     dir: &Path,
+    toolchain: &Toolchain,
 ) -> Result<(PathBuf, Result<ControllerFile, Stale>), FormatError> {
     let path = ControllerFile::path_in(dir, &design.file.name);
     let hash = design.hash()?;
@@ -62,7 +62,7 @@ pub fn current_controller(
             Err(FormatError::OutdatedFormat { found, .. }) => Err(Stale::OutdatedFormat { found }),
             Err(e) => Err(Stale::Unreadable(e)),
             Ok(file) if file.design_hash != hash => Err(Stale::DesignChanged),
-            Ok(file) if file.toolchain != Toolchain::this() => Err(Stale::ToolchainChanged {
+            Ok(file) if file.toolchain != *toolchain => Err(Stale::ToolchainChanged {
                 found: file.toolchain,
             }),
             Ok(file) => Ok(file),

@@ -21,7 +21,9 @@ pub const FORMAT: &str = "ffsms-controller/2";
 
 /// The build of the toolchain that wrote a controller file: part of its cache key, so that
 /// a controller is synthesised again after an upgrade, and the same on every machine for
-/// the same commit (the nodes of a cluster agree).
+/// the same commit (the nodes of a cluster agree). The command line records its own build
+/// (its build script reads the git commit and `rustc --version`) and passes it down; no
+/// library reads the build environment.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Toolchain {
@@ -34,13 +36,13 @@ pub struct Toolchain {
 }
 
 impl Toolchain {
-    /// This build.
-    pub fn this() -> Self {
-        let commit = env!("FORMATS_GIT_COMMIT");
+    /// This version of the crates, built from `commit` (empty: unknown) by `rustc` (the
+    /// output of `rustc --version`).
+    pub fn new(commit: &str, rustc: &str) -> Self {
         Self {
             version: env!("CARGO_PKG_VERSION").into(),
             commit: (!commit.is_empty()).then(|| commit.to_string()),
-            rustc: env!("FORMATS_RUSTC_VERSION").into(),
+            rustc: rustc.into(),
         }
     }
 }

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use formats::cache::current_controller;
-use formats::{ControllerFile, Design};
+use formats::{ControllerFile, Design, Toolchain};
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -37,10 +37,15 @@ pub struct StudyController {
 }
 
 /// The controllers of the scenario's designs, read from `controllers_dir`. Each must be up to
-/// date with its design (same format, design hash and toolchain, see [`formats::cache`]);
+/// date with its design for `toolchain` (same format, design hash and toolchain, see
+/// [`formats::cache`]);
 /// otherwise [`SimError::StaleController`] says why and how to bring it up to date
 /// (`cargo xtask evaluate` synthesises stale controllers before it calls this).
-pub fn controllers(setup: &Setup, controllers_dir: &Path) -> Result<Vec<StudyController>, SimError> {
+pub fn controllers(
+    setup: &Setup,
+    controllers_dir: &Path,
+    toolchain: &Toolchain,
+) -> Result<Vec<StudyController>, SimError> {
     setup
         .scenario
         .file
@@ -49,7 +54,7 @@ pub fn controllers(setup: &Setup, controllers_dir: &Path) -> Result<Vec<StudyCon
         .map(|reference| {
             let design_path = setup.scenario.resolve(reference);
             let design = Design::load(&design_path)?;
-            let (controller_path, found) = current_controller(&design, controllers_dir)?;
+            let (controller_path, found) = current_controller(&design, controllers_dir, toolchain)?;
             let file = found.map_err(|stale| SimError::StaleController {
                 design: design_path.clone(),
                 controller: controller_path.clone(),

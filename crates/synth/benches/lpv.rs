@@ -15,7 +15,10 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("lpv");
     group.sample_size(10).measurement_time(Duration::from_secs(60));
     group.bench_function("paper_lpv_hinf_16_vertices", |b| {
-        b.iter(|| synthesize_design(&design).expect("the paper's LPV design synthesises"))
+        b.iter(|| {
+            synthesize_design(&design, &formats::Toolchain::new("", ""))
+                .expect("the paper's LPV design synthesises")
+        })
     });
     group.finish();
 }

@@ -13,15 +13,16 @@ use crate::error::SynthError;
 use crate::hinf::Verdict;
 use crate::lpv::{PolytopicPlant, synthesize_polytopic_reporting};
 
-/// Synthesises the controller a design asks for. Nothing is written here; an H∞ part is
-/// certified (see [`crate::hinf`]).
-pub fn synthesize_design(design: &Design) -> Result<ControllerFile, SynthError> {
-    synthesize_design_reporting(design, &|_| {})
+/// Synthesises the controller a design asks for, recording `toolchain` as the build that
+/// wrote it. Nothing is written here; an H∞ part is certified (see [`crate::hinf`]).
+pub fn synthesize_design(design: &Design, toolchain: &Toolchain) -> Result<ControllerFile, SynthError> {
+    synthesize_design_reporting(design, toolchain, &|_| {})
 }
 
 /// [`synthesize_design`], telling `progress` which step a long (LMI) synthesis is in.
 pub fn synthesize_design_reporting(
     design: &Design,
+    toolchain: &Toolchain,
     progress: crate::lpv::Progress<'_>,
 ) -> Result<ControllerFile, SynthError> {
     let start = Instant::now();
@@ -67,7 +68,7 @@ pub fn synthesize_design_reporting(
         format: FORMAT.into(),
         name: design.file.name.clone(),
         design_hash: design.hash()?,
-        toolchain: Toolchain::this(),
+        toolchain: toolchain.clone(),
         synthesis_time_s: start.elapsed().as_secs_f64(),
         controller,
     })

@@ -19,5 +19,5 @@ pub fn setup() -> Setup {
 /// The controller of `designs/<name>.ron`, synthesised in memory.
 pub fn controller(name: &str) -> ControllerFile {
     let design = formats::Design::load(&designs().join(format!("{name}.ron"))).unwrap();
-    synth::pipeline::synthesize_design(&design).unwrap()
+    synth::pipeline::synthesize_design(&design, &formats::Toolchain::new("", "")).unwrap()
 }

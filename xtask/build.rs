@@ -1,5 +1,5 @@
 //! Records the toolchain's identity for the controller files' cache key: the git commit the
-//! crate is built from (when the source is a git checkout and `git` is available) and the
+//! command line is built from (when the source is a git checkout and `git` is available) and the
 //! rustc version. Nothing is downloaded; a missing `git` or `.git` only leaves the commit
 //! unknown.
 
@@ -37,6 +37,6 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
     let rustc_version = output(Command::new(rustc).arg("--version")).unwrap_or_default();
-    println!("cargo:rustc-env=FORMATS_GIT_COMMIT={commit}");
-    println!("cargo:rustc-env=FORMATS_RUSTC_VERSION={rustc_version}");
+    println!("cargo:rustc-env=XTASK_GIT_COMMIT={commit}");
+    println!("cargo:rustc-env=XTASK_RUSTC_VERSION={rustc_version}");
 }
