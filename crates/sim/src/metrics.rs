@@ -22,6 +22,8 @@ pub struct Metrics {
     pub rms_torque_per_joint_nm: [f64; 2],
     /// RMS torque over samples and both joints (N m).
     pub rms_torque_nm: f64,
+    /// max |τᵢ| over samples, per joint (N m).
+    pub peak_torque_per_joint_nm: [f64; 2],
     /// max |τᵢ| over samples and joints (N m).
     pub peak_torque_nm: f64,
     /// Torque roughness: RMS of τ_k − τ_{k−1} per joint (N m per sample).
@@ -81,6 +83,7 @@ impl Metrics {
             max_error_rad: max_error[0].max(max_error[1]),
             rms_torque_per_joint_nm: rms_torque,
             rms_torque_nm: joint_rms(rms_torque),
+            peak_torque_per_joint_nm: peak,
             peak_torque_nm: peak[0].max(peak[1]),
             roughness_per_joint_nm: roughness,
             roughness_nm: joint_rms(roughness),

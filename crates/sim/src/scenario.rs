@@ -1,6 +1,7 @@
 //! The evaluation scenario (`designs/scenario.ron`): trajectory timing, control rate,
-//! integration, noise, angular momentum, uncertainty and appendages. Every default is
-//! documented in that file; this module reads and checks it.
+//! integration, noise, angular momentum, uncertainty and appendages, and the requirements and
+//! criterion weights of the ranking. Every default is documented in that file; this module
+//! reads and checks it.
 
 use std::path::{Path, PathBuf};
 
@@ -51,6 +52,67 @@ pub struct UncertaintySettings {
     pub seed: u64,
 }
 
+/// What a controller must achieve on the scenario's run to be ranked. A limit left out of the
+/// file is no limit, so scenario files without requirements rank every controller.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Requirements {
+    /// Largest allowed joint error max |q_d,i − q_i| over the run, for each joint (rad).
+    #[serde(default)]
+    pub max_joint_error_rad: Option<f64>,
+    /// Largest allowed torque max |τ_i| over the run, for each joint (N m).
+    #[serde(default)]
+    pub peak_torque_nm: Option<f64>,
+}
+
+/// The weights of the four criteria in the ranking's score. Each weight multiplies the
+/// criterion's min–max normalised cost and the sum is divided by the sum of the weights, so
+/// only their ratios matter. Every weight defaults to 1: the criteria count equally, as the
+/// paper's Table IV adds its marks.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriterionWeights {
+    /// Design complexity.
+    #[serde(default = "unit_weight")]
+    pub design_complexity: f64,
+    /// Trajectory error (RMS joint error).
+    #[serde(default = "unit_weight")]
+    pub trajectory_error: f64,
+    /// Required torque (RMS torque).
+    #[serde(default = "unit_weight")]
+    pub required_torque: f64,
+    /// Computational effort (median `step` time).
+    #[serde(default = "unit_weight")]
+    pub computational_effort: f64,
+}
+
+fn unit_weight() -> f64 {
+    1.0
+}
+
+impl Default for CriterionWeights {
+    fn default() -> Self {
+        Self {
+            design_complexity: 1.0,
+            trajectory_error: 1.0,
+            required_torque: 1.0,
+            computational_effort: 1.0,
+        }
+    }
+}
+
+impl CriterionWeights {
+    /// The weights in the order of [`crate::report::ranking::CRITERIA`].
+    pub fn as_array(&self) -> [f64; 4] {
+        [
+            self.design_complexity,
+            self.trajectory_error,
+            self.required_torque,
+            self.computational_effort,
+        ]
+    }
+}
+
 /// A scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -89,6 +151,12 @@ pub struct ScenarioFile {
     /// Rate of the time series written to CSV files and plotted (Hz); metrics use every
     /// control sample.
     pub record_rate_hz: f64,
+    /// What a controller must achieve to be ranked; none when absent.
+    #[serde(default)]
+    pub requirements: Requirements,
+    /// The weights of the criteria in the ranking's score; all 1 when absent.
+    #[serde(default)]
+    pub criterion_weights: CriterionWeights,
 }
 
 /// A loaded scenario with where it came from.
@@ -164,6 +232,44 @@ impl Scenario {
             if let Some(&v) = q.iter().find(|v| !v.is_finite()) {
                 return Err(invalid(field, v, "must be finite"));
             }
+        }
+        for (field, limit) in [
+            (
+                "requirements.max_joint_error_rad",
+                f.requirements.max_joint_error_rad,
+            ),
+            ("requirements.peak_torque_nm", f.requirements.peak_torque_nm),
+        ] {
+            if let Some(v) = limit
+                && !(v.is_finite() && v > 0.0)
+            {
+                return Err(invalid(
+                    field,
+                    v,
+                    "must be positive and finite (leave it out for no limit)",
+                ));
+            }
+        }
+        let weights = f.criterion_weights;
+        for (field, value) in [
+            ("criterion_weights.design_complexity", weights.design_complexity),
+            ("criterion_weights.trajectory_error", weights.trajectory_error),
+            ("criterion_weights.required_torque", weights.required_torque),
+            (
+                "criterion_weights.computational_effort",
+                weights.computational_effort,
+            ),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(invalid(field, value, "must be non-negative and finite"));
+            }
+        }
+        if weights.as_array().iter().sum::<f64>() <= 0.0 {
+            return Err(invalid(
+                "criterion_weights",
+                0.0,
+                "at least one weight must be positive for the score to mean anything",
+            ));
         }
         if let AngularMomentum::Value(h) = f.h_cm
             && !h.is_finite()
