@@ -68,6 +68,14 @@ fn bring_up_to_date(designs: &[PathBuf], dir: &Path, spinner: &ProgressBar) -> a
 
 /// Synthesises what is stale, simulates, prints the tables and writes the report.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if args.monte_carlo > sim::monte_carlo::MAX_DRAWS {
+        anyhow::bail!(
+            "--monte-carlo {}: more than the limit of {} draws per controller (each draw is a full run); \
+             ask for fewer draws",
+            args.monte_carlo,
+            sim::monte_carlo::MAX_DRAWS
+        );
+    }
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
     let spinner = crate::step_spinner(args.quiet);
@@ -117,6 +125,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "scenario": study.setup.scenario.path,
             "monte_carlo": args.monte_carlo,
             "hinf_tracks_better": report::hinf_tracks_better(&study).map(|(b, _, _)| b),
+            "ranking": report::ranking::of_study(&study),
             "controllers": study.outcomes.iter().map(|o| o.summary()).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&value)?);
@@ -125,7 +134,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "\nTable III: computational effort\n\n{}",
             report::table_iii(&study)
         );
-        println!("Table IV: criteria and ranking\n\n{}", report::table_iv(&study));
+        println!(
+            "Table IV: the four criteria, measured\n\n{}",
+            report::table_iv(&study)
+        );
+        println!(
+            "Ranking: requirements, Pareto front, weighted score\n\n{}",
+            report::ranking_text(&study)
+        );
         if let Some(mc) = report::monte_carlo_table(&study) {
             println!("Monte Carlo: mean [5th, 95th percentile]\n\n{mc}");
         }

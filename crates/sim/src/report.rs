@@ -1,5 +1,6 @@
 //! The study's report: Table III (computational effort beside the paper's), Table IV (the
-//! four criteria with measured numbers and the ranking they imply), the outcome, and
+//! four criteria with measured numbers), the ranking ([`ranking`]: requirements, Pareto front,
+//! weighted score, the paper's marks beside), the outcome, and
 //! `reports/<run>/` with `report.md`, one CSV per controller and the SVG plots.
 //!
 //! Runs are numbered: `reports/run-0001`, `run-0002`, … (one more than the highest present).
@@ -15,6 +16,11 @@ use crate::SimError;
 use crate::error::io;
 use crate::plot;
 use crate::study::{ControllerOutcome, Study};
+
+pub mod describe;
+pub mod ranking;
+
+use describe::DesignFacts;
 
 /// The paper's Table III: mean time of one control loop in MATLAB (ms), by law kind.
 pub fn paper_step_time_ms(kind: &str) -> Option<f64> {
@@ -53,18 +59,10 @@ pub fn table_iii(study: &Study) -> String {
     s
 }
 
-/// Ranks (1 = best) of `values`, lower is better; equal values share a rank.
-fn ranks(values: &[f64]) -> Vec<usize> {
-    values
-        .iter()
-        .map(|v| 1 + values.iter().filter(|w| *w < v).count())
-        .collect()
-}
-
 /// The ranking marks of one criterion: the best of n controllers gets n `+`, the next n − 1, …
 fn marks(values: &[f64]) -> Vec<usize> {
     let n = values.len();
-    ranks(values).into_iter().map(|r| n + 1 - r).collect()
+    ranking::ranks(values).into_iter().map(|r| n + 1 - r).collect()
 }
 
 /// The per-controller marks for the four criteria of Table IV, from the measured numbers:
@@ -72,14 +70,11 @@ fn marks(values: &[f64]) -> Vec<usize> {
 /// error, RMS torque and median step time (lower is better each).
 pub fn table_iv_marks(study: &Study) -> Vec<[usize; 4]> {
     let o = &study.outcomes;
-    let complexity: Vec<f64> = o
-        .iter()
-        .map(|c| {
-            let x = c.controller.complexity;
-            ((x.controllers * 1000 + x.lmis_solved) * 1000 + x.controller_order) as f64 * 1000.0
-                + x.tuning_parameters as f64
-        })
-        .collect();
+    let complexity: Vec<f64> =
+        ranking::complexity_ranks(&o.iter().map(|c| c.controller.complexity).collect::<Vec<_>>())
+            .into_iter()
+            .map(|r| r as f64)
+            .collect();
     let columns = [
         marks(&complexity),
         marks(&o.iter().map(|c| c.metrics.rms_error_rad).collect::<Vec<_>>()),
@@ -95,19 +90,19 @@ pub fn table_iv_marks(study: &Study) -> Vec<[usize; 4]> {
         .collect()
 }
 
-/// Table IV as markdown: measured numbers, our marks and the paper's.
+/// Table IV as markdown: measured numbers, our marks per criterion and the paper's.
 pub fn table_iv(study: &Study) -> String {
     let all_marks = table_iv_marks(study);
     let plus = |n: usize| "+".repeat(n);
     let mut s = String::from(
-        "| controller | design complexity (tuning parameters / LMIs / order / controllers) | RMS error (rad) | RMS / peak torque (N m) | roughness (N m/sample) | `step` (µs) | marks: complexity, errors, torques, effort | total | paper's marks |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| controller | design complexity (tuning parameters / LMIs / order / controllers) | RMS error (rad) | RMS / peak torque (N m) | roughness (N m/sample) | `step` (µs) | marks: complexity, errors, torques, effort | paper's marks |\n|---|---|---|---|---|---|---|---|\n",
     );
     for (o, m) in study.outcomes.iter().zip(&all_marks) {
         let c = o.controller.complexity;
         let x = &o.metrics;
         let _ = writeln!(
             s,
-            "| {} | {} / {} / {} / {} | {:.3e} | {:.3} / {:.3} | {:.3e} | {:.3} | {} {} {} {} | {} | {} |",
+            "| {} | {} / {} / {} / {} | {:.3e} | {:.3} / {:.3} | {:.3e} | {:.3} | {} {} {} {} | {} |",
             o.controller.name,
             c.tuning_parameters,
             c.lmis_solved,
@@ -122,10 +117,135 @@ pub fn table_iv(study: &Study) -> String {
             plus(m[1]),
             plus(m[2]),
             plus(m[3]),
-            plus(m.iter().sum()),
             paper_marks(o.record.kind).join(" "),
         );
     }
+    s
+}
+
+/// The sentence for one failed requirement: what, the measured value on which joint, the limit.
+pub fn failure_text(f: &ranking::Failure) -> String {
+    let (what, unit, degrees) = match f.requirement {
+        ranking::Requirement::Accuracy => ("accuracy", "rad", true),
+        ranking::Requirement::Torque => ("torque", "N m", false),
+    };
+    let deg = |v: f64| {
+        if degrees {
+            format!(" ({:.2}°)", v.to_degrees())
+        } else {
+            String::new()
+        }
+    };
+    let quantity = match f.requirement {
+        ranking::Requirement::Accuracy => "maximum joint error",
+        ranking::Requirement::Torque => "peak torque",
+    };
+    format!(
+        "fails the {what} requirement: {quantity} {:.3e} {unit}{} on joint {} > limit {:.3e} {unit}{}",
+        f.measured,
+        deg(f.measured),
+        f.joint,
+        f.limit,
+        deg(f.limit)
+    )
+}
+
+/// The requirements of the scenario as text.
+fn requirements_text(r: &crate::scenario::Requirements) -> String {
+    let mut parts = Vec::new();
+    if let Some(e) = r.max_joint_error_rad {
+        parts.push(format!(
+            "maximum joint error ≤ {e:.3e} rad ({:.2}°)",
+            e.to_degrees()
+        ));
+    }
+    if let Some(t) = r.peak_torque_nm {
+        parts.push(format!("peak torque ≤ {t} N m per joint"));
+    }
+    if parts.is_empty() {
+        "none (every controller is ranked)".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// The paper's Table IV total, as printed.
+fn paper_total(kind: &str) -> &'static str {
+    match kind {
+        "mbpd" | "mbpd_hinf" => "++++++",
+        "lpv_hinf" => "++++",
+        _ => "?",
+    }
+}
+
+/// The ranking section: requirements, failures, Pareto front and weighted score, with the
+/// paper's marks beside.
+pub fn ranking_text(study: &Study) -> String {
+    let ranked = ranking::of_study(study);
+    let f = &study.setup.scenario.file;
+    let w = f.criterion_weights;
+    let mut s = format!(
+        "Requirements of the scenario: {}. Weights of the score (complexity, errors, torques, effort):          {}, {}, {}, {}.\n\n",
+        requirements_text(&f.requirements),
+        w.design_complexity,
+        w.trajectory_error,
+        w.required_torque,
+        w.computational_effort,
+    );
+    s.push_str(
+        "| rank | controller | requirements | Pareto-optimal | normalised costs: complexity, errors, torques, effort | score | paper's marks | paper's total |\n|---|---|---|---|---|---|---|---|\n",
+    );
+    let mut order: Vec<usize> = (0..ranked.len()).collect();
+    order.sort_by_key(|&i| ranked[i].rank.unwrap_or(usize::MAX));
+    for i in order {
+        let r = &ranked[i];
+        let kind = study.outcomes[i].record.kind;
+        let requirements = if r.is_ranked() {
+            "met".to_string()
+        } else {
+            r.failures
+                .iter()
+                .map(|f| format!("fails {}", f.requirement.label()))
+                .collect::<Vec<_>>()
+                .join("; ")
+        };
+        let pareto = if !r.is_ranked() {
+            "-".to_string()
+        } else if r.dominated_by.is_empty() {
+            "yes".to_string()
+        } else {
+            format!("no (dominated by {})", r.dominated_by.join(", "))
+        };
+        let normalised = r.normalised.map_or("-".to_string(), |n| {
+            n.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", ")
+        });
+        let _ = writeln!(
+            s,
+            "| {} | {} | {requirements} | {pareto} | {normalised} | {} | {} | {} |",
+            r.rank.map_or("not ranked".to_string(), |k| k.to_string()),
+            r.name,
+            r.score.map_or("-".to_string(), |v| format!("{v:.3}")),
+            paper_marks(kind).join(" "),
+            paper_total(kind),
+        );
+    }
+    s.push('\n');
+    for r in ranked.iter().filter(|r| !r.is_ranked()) {
+        for f in &r.failures {
+            let _ = writeln!(s, "- {} {}.", r.name, failure_text(f));
+        }
+    }
+    s.push_str(
+        "\nMethod: a controller that fails a requirement is not ranked. Among the others, A dominates B \
+         when A is no worse on all four criteria and better on one (lower is better: design complexity \
+         by its rank, compared on controllers, LMIs, order, then tuning parameters; RMS error; RMS \
+         torque; median `step` time); the Pareto-optimal ones are dominated by none. Each criterion's \
+         cost is normalised over the ranked controllers by min–max, (v − min)/(max − min), 0 for the \
+         best and 1 for the worst, and the score is the weighted mean of the four normalised costs \
+         (lower is better; equal scores share a rank). The paper's marks are beside; the paper reads \
+         \"-\" as −1 in its totals (MB-PD: 2 − 1 + 2 + 3 = 6), and its MB-PD/H∞ marks add to 7, \
+         not the 6 it prints.\n",
+    );
     s
 }
 
@@ -146,7 +266,13 @@ pub fn hinf_tracks_better(study: &Study) -> Option<(bool, f64, f64)> {
     Some((better, error_ratio, torque_ratio))
 }
 
-fn outcome_text(study: &Study) -> String {
+/// The paper's W_e of (46).
+const PAPER_W_E_46: &str = "1000 (0.0001 s + 1)/(0.5 s + 1) I4";
+
+/// The paper's weights (49).
+const PAPER_WEIGHTS_49: &str = "W_u = 1e-7 I2, W_e = (2 s + 1)/(s + 0.0001) I4, W_d = 1000 I2, W_n = 1e6 I4";
+
+fn outcome_text(study: &Study, facts: &[DesignFacts]) -> String {
     let Some((better, error_ratio, torque_ratio)) = hinf_tracks_better(study) else {
         return "The study needs both an MB-PD and an MB-PD/H∞ controller to compare them.\n".into();
     };
@@ -174,14 +300,36 @@ fn outcome_text(study: &Study) -> String {
             pd.metrics.roughness_nm
         ));
     }
+    let pd_facts = facts
+        .iter()
+        .zip(&study.outcomes)
+        .find_map(|(f, o)| (o.record.kind == "mbpd_hinf").then_some(f.pd).flatten());
+    let hinf_weights = facts.iter().zip(&study.outcomes).find_map(|(f, o)| {
+        (o.record.kind == "mbpd_hinf")
+            .then(|| f.weights.clone())
+            .flatten()
+    });
+    let bandwidth = pd_facts.map_or("the bandwidth ω_h of (9)".to_string(), |p| {
+        format!(
+            "the bandwidth of (9), ω_h = ω_res / {} ({:.3} rad/s with the {} frequency)",
+            describe::number(p.bandwidth_ratio),
+            p.omega_h,
+            p.limiting
+        )
+    });
+    let w_e = hinf_weights.map_or("its weights".to_string(), |w| {
+        format!(
+            "W_e = {} in the design; the paper's (46) has {PAPER_W_E_46}",
+            w.w_e
+        )
+    });
     s.push_str(&format!(
-        "\nWhy: the PD part of both laws has the bandwidth of (9), ω_h = ω_res / 2 (0.045 rad/s with the \
-         slosh frequency). Over a {:.0} s manoeuvre such a loop hardly corrects anything, so MB-PD's error is \
-         the open-loop effect of its feed-forward error: the parameter error, the panel's and the fuel's \
-         masses where its rigid model does not have them, and the appendages' reaction. The H∞ term of (12) \
-         closes a high-gain loop around the error state (W_e = 1000 (0.0001 s + 1)/(0.5 s + 1) in (46)) far \
-         above ω_h and removes that disturbance. Whether that costs torque is what the numbers above show; \
-         the torque needed is mostly the torque the motion needs, which both laws supply.\n",
+        "\nWhy: the PD part of both laws has {bandwidth}. Over a {:.0} s manoeuvre such a loop hardly corrects \
+         anything, so MB-PD's error is the open-loop effect of its feed-forward error: the parameter error, the \
+         panel's and the fuel's masses where its rigid model does not have them, and the appendages' reaction. \
+         The H∞ term of (12) closes a high-gain loop around the error state ({w_e}) far above ω_h and removes \
+         that disturbance. Whether that costs torque is what the numbers above show; the torque needed is \
+         mostly the torque the motion needs, which both laws supply.\n",
         study.setup.scenario.file.duration_s
     ));
     if !better {
@@ -191,12 +339,18 @@ fn outcome_text(study: &Study) -> String {
              and any of them, or the paper's unstated simulation details, can change the comparison.\n",
         );
     }
+    s.push_str("\n## Notes\n\n");
+    if let Some(p) = pd_facts {
+        s.push_str(&format!(
+            "- ω_panel from (11) with Table II is {:.2} rad/s, not the 0.0917 rad/s printed in (42); ω_res = \
+             {:.4} rad/s is the {} frequency.\n",
+            p.omega_panel, p.omega_res, p.limiting
+        ));
+    }
     s.push_str(
-        "\n## Notes\n\n- ω_panel from (11) with Table II is 3.70 rad/s, not the 0.0917 rad/s printed in (42); \
-         ω_res is the slosh frequency either way, so the gains (45) are the paper's.\n- In the ideal run (plant \
-         = model, no noise) MB-PD's only error is the zero-order hold's, first order in the period: about 2e-5 \
-         rad at 1 kHz over 60 s, below 1e-6 rad at 25 kHz (tested).\n- Our step time is one call of the \
-         compiled on-board law; the paper's is a MATLAB control loop.\n",
+        "- In the ideal run (plant = model, no noise) MB-PD's only error is the zero-order hold's, first order \
+         in the period: about 2e-5 rad at 1 kHz over 60 s, below 1e-6 rad at 25 kHz (tested).\n- Our step \
+         time is one call of the compiled on-board law; the paper's is a MATLAB control loop.\n",
     );
     s
 }
@@ -280,9 +434,9 @@ fn scenario_text(study: &Study) -> String {
 
 /// The LPV/H∞ section: PSM singular values, m and reconstruction error, γ, the LMI count,
 /// and where the weights come from (with the paper's (49) for comparison).
-fn lpv_text(study: &Study) -> String {
+fn lpv_text(study: &Study, facts: &[DesignFacts]) -> String {
     let mut s = String::new();
-    for o in &study.outcomes {
+    for (o, f) in study.outcomes.iter().zip(facts) {
         let formats::ControllerKind::LpvHinf(l) = &o.controller.file.controller else {
             continue;
         };
@@ -294,13 +448,11 @@ fn lpv_text(study: &Study) -> String {
              normalised by {:?}: singular values {}.\n- Kept m = {} directions; relative reconstruction error \
              {:.3e}; θ box from the data with a {} margin: 2^{} = {} vertices.\n- {} LMIs (2^(m+1) + 1) solved \
              ({:?}, {} iterations); γ = {:.6e} (LMI optimum {:.6e}; largest vertex Riccati γ_opt {:.6e}).\n\
-             - Weights: those of `{}` (the repository's `designs/lpv_hinf.ron` has (49): W_u = 1e-7 I2, \
-             W_e = (2s+1)/(s+0.0001) I4, W_d = 1e3 I2, W_n = 1e6 I4).\n\
+             - Weights of `{}`: {} (the paper's (49): {PAPER_WEIGHTS_49}).\n\
              - On board, the vertex controllers are blended in continuous time (36) and the blend is \
-             discretised by backward Euler at every sample. Blending separately discretised vertex \
-             controllers instead made the sampled loop of the repository's `designs/lpv_hinf.ron` \
-             unstable at interior points of the box (stiff modes and output gains of 1e9 do not commute \
-             with discretisation).\n",
+             discretised by backward Euler at every sample: blending separately discretised vertex \
+             controllers does not commute with discretisation for stiff modes and large output gains, \
+             and can leave the sampled loop unstable at interior points of the box.\n",
             o.controller.name,
             psm.samples,
             psm.scaling,
@@ -317,13 +469,20 @@ fn lpv_text(study: &Study) -> String {
             c.gamma_lmi,
             c.gamma_vertex_max,
             o.controller.design_path.display(),
+            f.weights.as_ref().map_or("-".to_string(), describe::WeightsText::list),
         ));
     }
     s
 }
 
-/// The text of `report.md`.
-pub fn markdown(study: &Study) -> String {
+/// The text of `report.md`; the prose about the designs is read from their design and
+/// controller files.
+pub fn markdown(study: &Study) -> Result<String, SimError> {
+    let facts = study
+        .outcomes
+        .iter()
+        .map(|o| describe::of(&o.controller))
+        .collect::<Result<Vec<_>, _>>()?;
     let mut s = String::from("# Trade-off study: MB-PD, MB-PD/H∞ and LPV/H∞ (Section IV)\n\n");
     s.push_str(&scenario_text(study));
     s.push_str("\n## Table III: computational effort\n\n");
@@ -338,9 +497,11 @@ pub fn markdown(study: &Study) -> String {
     s.push_str(
         "\nMarks: for each criterion the best of n controllers gets n `+`, the next n − 1 (lower is \
          better; design complexity compares number of controllers, LMIs, controller order, then tuning \
-         parameters). The paper's marks are on a different scale and include LPV/H∞.\n",
+         parameters). Marks are not added up: the ranking below is how the criteria are combined.\n",
     );
-    s.push_str(&lpv_text(study));
+    s.push_str("\n## Ranking: requirements, Pareto front, weighted score\n\n");
+    s.push_str(&ranking_text(study));
+    s.push_str(&lpv_text(study, &facts));
     s.push_str("\n## Metrics per joint\n\n");
     s.push_str(&metrics_table(study));
     if let Some(mc) = monte_carlo_table(study) {
@@ -352,14 +513,14 @@ pub fn markdown(study: &Study) -> String {
         );
     }
     s.push_str("\n## Outcome\n\n");
-    s.push_str(&outcome_text(study));
+    s.push_str(&outcome_text(study, &facts));
     s.push_str(
         "\n## Files\n\n- `<controller>.csv`: time series at the scenario's record rate (SI, radians; \
          `panel_tip` = 2 η).\n- `fig3a_joint_angles.svg`, `fig3b_torques.svg`, `fig4_errors.svg`: as the \
          paper's Figs. 3a, 3b and 4.\n- `base_attitude.svg`, `appendages.svg`: base attitude and rate, \
          panel tip deflection and slosh displacement.\n",
     );
-    s
+    Ok(s)
 }
 
 fn next_run_name(reports: &Path) -> Result<String, SimError> {
@@ -398,7 +559,7 @@ pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
     let records: Vec<_> = study.outcomes.iter().map(|o| &o.record).collect();
     plot::write_all(tmp.path(), &records)?;
     let md = tmp.path().join("report.md");
-    std::fs::write(&md, markdown(study)).map_err(io(&md))?;
+    std::fs::write(&md, markdown(study)?).map_err(io(&md))?;
     let staged = tmp.keep();
     loop {
         let target = reports.join(next_run_name(reports)?);
