@@ -1,4 +1,7 @@
-//! `cargo xtask simulate CONTROLLER.ron [--duration S] [--h-cm H] [--ideal] [--seed N] --csv FILE`.
+//! `cargo xtask simulate CONTROLLER.ron [--duration S] [--h-cm H] [--ideal] [--seed N]
+//! [--control-rate HZ] --csv FILE`. The duration and the rate are checked (positive, finite,
+//! at most `sim::run::MAX_SAMPLES` control samples) before anything is allocated, and the CSV
+//! is written to a temporary file renamed into place, so a failed run leaves no CSV.
 
 use std::path::PathBuf;
 
@@ -17,7 +20,7 @@ pub struct Args {
     #[arg(long, default_value = "designs/scenario.ron")]
     scenario: PathBuf,
     /// T of the trajectory and the run (s), instead of the scenario's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     duration: Option<f64>,
     /// Angular momentum h_cm (N m s) of the plant and the law, instead of the scenario's.
     #[arg(long, allow_negative_numbers = true)]
@@ -30,7 +33,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     seed: u64,
     /// Control rate (Hz), instead of the scenario's.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     control_rate: Option<f64>,
     /// Where to write the time series (CSV, SI units and radians).
     #[arg(long)]

@@ -37,6 +37,44 @@ pub enum SimError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A run would have more control samples than its record may hold.
+    #[error(
+        "a run of {duration_s} s at {rate_hz} Hz ({origin}) has {samples:.3e} control samples, more than the \
+         limit of {limit}; the record keeps every sample in memory: shorten the duration or lower the \
+         control rate"
+    )]
+    TooManySamples {
+        /// Where the duration and the rate came from.
+        origin: String,
+        /// The run's duration (s).
+        duration_s: f64,
+        /// The control rate (Hz).
+        rate_hz: f64,
+        /// Control samples the run would have.
+        samples: f64,
+        /// The largest number allowed.
+        limit: usize,
+    },
+    /// A run would take more RK4 steps than allowed.
+    #[error(
+        "a run of {duration_s} s at {rate_hz} Hz with RK4 steps of at most {max_step_s} s ({origin}) takes \
+         {steps:.3e} RK4 steps, more than the limit of {limit}: shorten the duration or raise the control \
+         rate or integrator.max_step_s"
+    )]
+    TooManySteps {
+        /// Where the settings came from.
+        origin: String,
+        /// The run's duration (s).
+        duration_s: f64,
+        /// The control rate (Hz).
+        rate_hz: f64,
+        /// The largest RK4 step (s).
+        max_step_s: f64,
+        /// RK4 steps the run would take.
+        steps: f64,
+        /// The largest number allowed.
+        limit: usize,
+    },
     /// The plant description cannot be read or turned into model parameters.
     #[error(transparent)]
     Physical(#[from] formats::PhysicalError),

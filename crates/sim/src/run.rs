@@ -16,6 +16,13 @@ use crate::record::Record;
 use crate::scenario::{AngularMomentum, Scenario};
 use crate::trajectory::Trajectory;
 
+/// The most control samples a run may have: its record keeps each one's error, torque and
+/// step time (40 bytes), so this bounds the record at 400 MB (2.8 hours at 1 kHz).
+pub const MAX_SAMPLES: usize = 10_000_000;
+
+/// The most RK4 steps a run may take, a bound on its computing time.
+pub const MAX_RK4_STEPS: usize = 1_000_000_000;
+
 /// Changes to the scenario for one run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RunOptions {
@@ -59,21 +66,71 @@ impl Setup {
         })
     }
 
-    fn check_option(&self, field: &str, value: f64, ok: bool) -> Result<(), SimError> {
-        if ok {
-            Ok(())
+    /// Where a setting came from: the command line when `overridden`, else the scenario file.
+    fn origin(&self, overridden: bool) -> PathBuf {
+        if overridden {
+            PathBuf::from("command line")
+        } else {
+            self.scenario.path.clone()
+        }
+    }
+
+    /// A positive, finite setting, or the error naming it and where it came from.
+    fn positive(&self, value: Option<f64>, default: f64, option: &str, field: &str) -> Result<f64, SimError> {
+        let v = value.unwrap_or(default);
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
         } else {
             Err(SimError::Invalid {
-                path: PathBuf::from("command line"),
-                field: field.into(),
-                value,
-                reason: if field == "--h-cm" {
-                    "must be finite"
-                } else {
-                    "must be positive and finite"
-                },
+                path: self.origin(value.is_some()),
+                field: if value.is_some() { option } else { field }.into(),
+                value: v,
+                reason: "must be positive and finite",
             })
         }
+    }
+
+    /// Checks that a run of `duration` s at `rate` Hz with RK4 steps of at most `max_step` s
+    /// has at least one control period and fits [`MAX_SAMPLES`] and [`MAX_RK4_STEPS`].
+    fn check_size(
+        &self,
+        options: &RunOptions,
+        duration: f64,
+        rate: f64,
+        max_step: f64,
+    ) -> Result<(), SimError> {
+        let from_command_line = options.duration_s.is_some() || options.control_rate_hz.is_some();
+        let origin = || self.origin(from_command_line).display().to_string();
+        let samples = duration * rate;
+        if samples < 1.0 {
+            return Err(SimError::Invalid {
+                path: self.origin(from_command_line),
+                field: "duration × control rate".into(),
+                value: samples,
+                reason: "must be at least 1: the run must last one control period or more",
+            });
+        }
+        if samples > MAX_SAMPLES as f64 {
+            return Err(SimError::TooManySamples {
+                origin: origin(),
+                duration_s: duration,
+                rate_hz: rate,
+                samples,
+                limit: MAX_SAMPLES,
+            });
+        }
+        let steps = samples.round() * (1.0 / rate / max_step).ceil().max(1.0);
+        if steps > MAX_RK4_STEPS as f64 {
+            return Err(SimError::TooManySteps {
+                origin: origin(),
+                duration_s: duration,
+                rate_hz: rate,
+                max_step_s: max_step,
+                steps,
+                limit: MAX_RK4_STEPS,
+            });
+        }
+        Ok(())
     }
 
     /// The loop settings, the true plant and the law's settings of one run of `file`.
@@ -83,15 +140,30 @@ impl Setup {
         options: &RunOptions,
     ) -> Result<(LoopSettings, FullModel, LawSettings), SimError> {
         let s = &self.scenario.file;
-        let duration = options.duration_s.unwrap_or(s.duration_s);
-        self.check_option("--duration", duration, duration.is_finite() && duration > 0.0)?;
-        let max_step = options.max_step_s.unwrap_or(s.integrator.max_step_s);
-        self.check_option("max_step_s", max_step, max_step.is_finite() && max_step > 0.0)?;
-        let rate = options.control_rate_hz.unwrap_or(s.control_rate_hz);
-        self.check_option("--control-rate", rate, rate.is_finite() && rate > 0.0)?;
-        if let Some(h) = options.h_cm {
-            self.check_option("--h-cm", h, h.is_finite())?;
+        let duration = self.positive(options.duration_s, s.duration_s, "--duration", "duration_s")?;
+        let max_step = self.positive(
+            options.max_step_s,
+            s.integrator.max_step_s,
+            "max_step_s",
+            "integrator.max_step_s",
+        )?;
+        let rate = self.positive(
+            options.control_rate_hz,
+            s.control_rate_hz,
+            "--control-rate",
+            "control_rate_hz",
+        )?;
+        if let Some(h) = options.h_cm
+            && !h.is_finite()
+        {
+            return Err(SimError::Invalid {
+                path: self.origin(true),
+                field: "--h-cm".into(),
+                value: h,
+                reason: "must be finite",
+            });
         }
+        self.check_size(options, duration, rate, max_step)?;
         let period = 1.0 / rate;
         let base = self.scenario.trajectory();
         let trajectory = Trajectory::new(base.start(), base.end(), duration);
