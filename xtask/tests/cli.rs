@@ -831,3 +831,135 @@ fn bench_hinf_rejects_malformed_data_and_unknown_names() {
     );
     assert!(s.contains("NOPE") && s.contains("AC4"), "{s}");
 }
+
+/// A directory with the repository's scenario, plant and MB-PD design, and the MB-PD
+/// controller synthesised into `controllers/`.
+fn mbpd_workspace() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let designs = workspace_root().join("designs");
+    for f in ["scenario.ron", "plant.ron", "mbpd.ron"] {
+        std::fs::copy(designs.join(f), dir.path().join(f)).unwrap();
+    }
+    let out = run(&["synth", "mbpd.ron", "--out", "controllers"], dir.path());
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    dir
+}
+
+/// Runs `simulate` on the MB-PD controller with `extra` options and checks the failure: a
+/// non-zero exit without a panic or an abort, an error message containing every one of
+/// `needles`, and no CSV nor temporary file left behind.
+fn simulate_fails(dir: &Path, extra: &[&str], needles: &[&str]) {
+    let mut args = vec![
+        "simulate",
+        "controllers/mbpd.controller.ron",
+        "--scenario",
+        "scenario.ron",
+        "--csv",
+        "out.csv",
+    ];
+    args.extend_from_slice(extra);
+    let before: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    let out = run(&args, dir);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let code = out.status.code();
+    assert!(!out.status.success(), "{extra:?}: simulate succeeded");
+    assert!(
+        code.is_some(),
+        "{extra:?}: killed by a signal (an abort?):\n{stderr}"
+    );
+    assert_ne!(code, Some(101), "{extra:?}: a panic:\n{stderr}");
+    assert!(
+        !stderr.contains("panicked") && !stderr.contains("memory allocation"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.trim_start().starts_with("error"),
+        "{extra:?}: stderr:\n{stderr}"
+    );
+    for n in needles {
+        assert!(stderr.contains(n), "{extra:?}: stderr lacks {n:?}:\n{stderr}");
+    }
+    let after: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(before, after, "{extra:?}: files left behind");
+    assert!(!dir.join("out.csv").exists());
+}
+
+#[test]
+fn simulate_rejects_runs_too_long_to_record() {
+    let dir = mbpd_workspace();
+    let limit = "limit of 10000000";
+    simulate_fails(
+        dir.path(),
+        &["--duration", "1e9"],
+        &["1000000000 s", "control samples", limit, "shorten the duration"],
+    );
+    simulate_fails(
+        dir.path(),
+        &["--control-rate", "1e12"],
+        &[
+            "1000000000000 Hz",
+            "control samples",
+            limit,
+            "lower the control rate",
+        ],
+    );
+}
+
+#[test]
+fn simulate_rejects_non_positive_and_nan_durations_and_rates() {
+    let dir = mbpd_workspace();
+    for value in ["-1", "0", "NaN", "inf"] {
+        simulate_fails(
+            dir.path(),
+            &["--duration", value],
+            &["command line", "--duration", "must be positive and finite"],
+        );
+        simulate_fails(
+            dir.path(),
+            &["--control-rate", value],
+            &["command line", "--control-rate", "must be positive and finite"],
+        );
+    }
+    // A rate so low that the run is shorter than one control period.
+    simulate_fails(
+        dir.path(),
+        &["--control-rate", "0.001"],
+        &["duration × control rate", "at least one control period"],
+    );
+    // A seed is a non-negative integer.
+    let out = run(
+        &[
+            "simulate",
+            "controllers/mbpd.controller.ron",
+            "--csv",
+            "out.csv",
+            "--seed",
+            "-1",
+        ],
+        dir.path(),
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(!dir.path().join("out.csv").exists());
+}
+
+#[test]
+fn simulate_rejects_runs_too_long_to_integrate() {
+    let dir = mbpd_workspace();
+    // 1e5 control samples of 1000 RK4 steps each (integrator.max_step_s = 1e-3).
+    simulate_fails(
+        dir.path(),
+        &["--duration", "100001", "--control-rate", "1"],
+        &["RK4 steps", "limit of 100000000", "shorten the duration"],
+    );
+}

@@ -5,8 +5,9 @@ use serde::Serialize;
 
 use crate::metrics::{Metrics, quantile};
 
-/// The most draws per controller a study may ask for (each draw is a full run).
-pub const MAX_DRAWS: usize = 100_000;
+/// The most draws per controller a study may ask for: each draw is a full run (about half a
+/// second for the scenario's), so this bounds both the job list and the computing time.
+pub const MAX_DRAWS: usize = 10_000;
 
 /// Mean and the 5th and 95th percentiles of one metric over the draws.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]

@@ -185,7 +185,7 @@ pub fn ranking_text(study: &Study) -> String {
     let f = &study.setup.scenario.file;
     let w = f.criterion_weights;
     let mut s = format!(
-        "Requirements of the scenario: {}. Weights of the score (complexity, errors, torques, effort):          {}, {}, {}, {}.\n\n",
+        "Requirements of the scenario: {}. Weights of the score (complexity, errors, torques, effort): {}, {}, {}, {}.\n\n",
         requirements_text(&f.requirements),
         w.design_complexity,
         w.trajectory_error,
@@ -311,7 +311,7 @@ fn outcome_text(study: &Study, facts: &[DesignFacts]) -> String {
     });
     let bandwidth = pd_facts.map_or("the bandwidth ω_h of (9)".to_string(), |p| {
         format!(
-            "the bandwidth of (9), ω_h = ω_res / {} ({:.3} rad/s with the {} frequency)",
+            "the bandwidth of (9), ω_h = ω_res / {} ({:.4} rad/s with the {} frequency)",
             describe::number(p.bandwidth_ratio),
             p.omega_h,
             p.limiting
@@ -577,5 +577,57 @@ pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
                 });
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use crate::run::Setup;
+    use crate::scenario::Scenario;
+
+    /// The report of a 2 s study of the repository's MB-PD and MB-PD/H∞ designs, with
+    /// `edit` applied to the text of `mbpd_hinf.ron`.
+    fn report_with(edit: impl Fn(&str) -> String) -> String {
+        let designs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+        let dir = tempfile::tempdir().unwrap();
+        for f in ["plant.ron", "mbpd.ron"] {
+            std::fs::copy(designs.join(f), dir.path().join(f)).unwrap();
+        }
+        let hinf = std::fs::read_to_string(designs.join("mbpd_hinf.ron")).unwrap();
+        std::fs::write(dir.path().join("mbpd_hinf.ron"), edit(&hinf)).unwrap();
+        let scenario = std::fs::read_to_string(designs.join("scenario.ron")).unwrap();
+        let scenario = scenario.replace("duration_s: 60.0,", "duration_s: 2.0,").replace(
+            r#"designs: ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf.ron"],"#,
+            r#"designs: ["mbpd.ron", "mbpd_hinf.ron"],"#,
+        );
+        std::fs::write(dir.path().join("scenario.ron"), scenario).unwrap();
+        let setup = Setup::new(Scenario::load(&dir.path().join("scenario.ron")).unwrap()).unwrap();
+        let controllers = crate::study::controllers(&setup, &dir.path().join("controllers")).unwrap();
+        let study = crate::study::run(setup, controllers, 0, &|| {}).unwrap();
+        super::markdown(&study).unwrap()
+    }
+
+    #[test]
+    fn prose_follows_the_design_files() {
+        let original = report_with(str::to_string);
+        assert!(
+            original.contains("(W_e = 1000 (0.0001 s + 1)/(0.5 s + 1) I4 in the design;"),
+            "{original}"
+        );
+        assert!(original.contains("ω_h = ω_res / 2 (0.0453 rad/s"), "{original}");
+
+        let edited = report_with(|text| {
+            text.replace("weight: Rational(gain: 1000.0,", "weight: Rational(gain: 500.0,")
+                .replace("bandwidth_ratio: 2.0,", "bandwidth_ratio: 4.0,")
+        });
+        assert!(
+            edited.contains("(W_e = 500 (0.0001 s + 1)/(0.5 s + 1) I4 in the design;"),
+            "{edited}"
+        );
+        // ω_h = 0.09055 / 4: the MB-PD/H∞ controller file's, now synthesised with r = 4.
+        assert!(edited.contains("ω_h = ω_res / 4 (0.0226 rad/s"), "{edited}");
+        assert!(!edited.contains("W_e = 1000 (0.0001 s + 1)/(0.5 s + 1) I4 in the design"));
     }
 }

@@ -20,8 +20,10 @@ use crate::trajectory::Trajectory;
 /// step time (40 bytes), so this bounds the record at 400 MB (2.8 hours at 1 kHz).
 pub const MAX_SAMPLES: usize = 10_000_000;
 
-/// The most RK4 steps a run may take, a bound on its computing time.
-pub const MAX_RK4_STEPS: usize = 1_000_000_000;
+/// The most RK4 steps a run may take, a bound on its computing time: one step of the full
+/// model takes about 8 µs on one core, so this is about a quarter of an hour (the scenario's
+/// run takes 60 000 steps).
+pub const MAX_RK4_STEPS: usize = 100_000_000;
 
 /// Changes to the scenario for one run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -107,7 +109,7 @@ impl Setup {
                 path: self.origin(from_command_line),
                 field: "duration × control rate".into(),
                 value: samples,
-                reason: "must be at least 1: the run must last one control period or more",
+                reason: "must be at least 1: the run must last at least one control period",
             });
         }
         if samples > MAX_SAMPLES as f64 {
