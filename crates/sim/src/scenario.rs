@@ -294,3 +294,67 @@ impl Scenario {
         formats::physical::resolve_reference(&self.path, reference)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The repository's scenario with `edit` applied, loaded from a temporary directory.
+    fn load_edited(edit: impl Fn(&str) -> String) -> Result<Scenario, SimError> {
+        let designs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+        let text = std::fs::read_to_string(designs.join("scenario.ron")).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("scenario.ron");
+        std::fs::write(&path, edit(&text)).unwrap();
+        Scenario::load(&path)
+    }
+
+    const REQUIREMENTS: &str = "    requirements: (max_joint_error_rad: 1.745e-2, peak_torque_nm: 10.0),\n";
+
+    #[test]
+    fn the_papers_requirements_and_weights() {
+        let s = load_edited(str::to_string).unwrap();
+        assert_eq!(
+            s.file.requirements,
+            Requirements {
+                max_joint_error_rad: Some(1.745e-2),
+                peak_torque_nm: Some(10.0)
+            }
+        );
+        assert_eq!(s.file.criterion_weights, CriterionWeights::default());
+    }
+
+    #[test]
+    fn files_without_ranking_fields_get_the_defaults() {
+        let s = load_edited(|t| {
+            let start = t.find("    // What a controller must achieve").unwrap();
+            let end = t.rfind(')').unwrap();
+            format!("{}{}", &t[..start], &t[end..])
+        })
+        .unwrap();
+        assert_eq!(s.file.requirements, Requirements::default());
+        assert_eq!(s.file.criterion_weights.as_array(), [1.0; 4]);
+        let only_torque =
+            load_edited(|t| t.replace(REQUIREMENTS, "    requirements: (peak_torque_nm: 5.0),\n")).unwrap();
+        assert_eq!(only_torque.file.requirements.max_joint_error_rad, None);
+        assert_eq!(only_torque.file.requirements.peak_torque_nm, Some(5.0));
+    }
+
+    #[test]
+    fn bad_limits_and_weights_are_named() {
+        let e = load_edited(|t| t.replace("peak_torque_nm: 10.0", "peak_torque_nm: -1.0")).unwrap_err();
+        assert!(e.to_string().contains("requirements.peak_torque_nm = -1"), "{e}");
+        let e = load_edited(|t| t.replace("trajectory_error: 1.0", "trajectory_error: NaN")).unwrap_err();
+        assert!(
+            e.to_string().contains("criterion_weights.trajectory_error = NaN"),
+            "{e}"
+        );
+        let e = load_edited(|t| t.replace(": 1.0,\n", ": 0.0,\n")).unwrap_err();
+        assert!(
+            e.to_string().contains("at least one weight must be positive"),
+            "{e}"
+        );
+        let e = load_edited(|t| t.replace("peak_torque_nm: 10.0", "peak_torque: 10.0")).unwrap_err();
+        assert!(e.to_string().contains("peak_torque"), "{e}");
+    }
+}
