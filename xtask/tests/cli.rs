@@ -963,3 +963,20 @@ fn simulate_rejects_runs_too_long_to_integrate() {
         &["RK4 steps", "limit of 100000000", "shorten the duration"],
     );
 }
+
+#[test]
+fn evaluate_rejects_too_many_monte_carlo_draws() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = run(
+        &["evaluate", "--monte-carlo", "100000000000", "--quiet"],
+        dir.path(),
+    );
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("--monte-carlo 100000000000") && stderr.contains("limit of 10000 draws"),
+        "{stderr}"
+    );
+    let left: Vec<_> = std::fs::read_dir(dir.path()).unwrap().collect();
+    assert!(left.is_empty(), "files left behind: {left:?}");
+}
