@@ -1,13 +1,11 @@
 //! What the report's prose says about a controller's design, read from its design file and
 //! controller file: the PD part's frequencies (9)–(11) and the H∞ weights as text, such as
-//! `1000 (0.0001 s + 1)/(0.5 s + 1) I4`. This is the only place the report reads `synth`'s
-//! design and weight types.
+//! `1000 (0.0001 s + 1)/(0.5 s + 1) I4`. This is the only place the report reads the design
+//! and weight types of `formats`.
 
-use synth::design::{Design, PlantSpec};
-use synth::mbpd_hinf::HinfWeights;
-use synth::weights::{ScalarWeight, WeightBlock};
+use formats::PlantSpec;
+use formats::weights::{HinfWeights, ScalarWeight, WeightBlock};
 
-use crate::SimError;
 use crate::study::StudyController;
 
 /// The PD part's design rule numbers, from the controller file.
@@ -57,10 +55,10 @@ pub struct DesignFacts {
     pub weights: Option<WeightsText>,
 }
 
-/// The facts of `controller`, reading its design file for the weights.
-pub fn of(controller: &StudyController) -> Result<DesignFacts, SimError> {
-    let design = Design::load(&controller.design_path)?;
-    let weights = match &design.file.plant {
+/// The facts of `controller`: the weights from its design, the PD rule numbers from its
+/// controller file.
+pub fn of(controller: &StudyController) -> DesignFacts {
+    let weights = match &controller.design.file.plant {
         PlantSpec::MbPdHinf(spec) => Some(weights_text(&spec.weights)),
         PlantSpec::LpvHinf(spec) => Some(weights_text(&spec.weights)),
         PlantSpec::StateSpace(_) | PlantSpec::MbPd(_) | PlantSpec::Polytope(_) => None,
@@ -79,7 +77,7 @@ pub fn of(controller: &StudyController) -> Result<DesignFacts, SimError> {
             },
         }
     });
-    Ok(DesignFacts { pd, weights })
+    DesignFacts { pd, weights }
 }
 
 fn weights_text(w: &HinfWeights) -> WeightsText {
