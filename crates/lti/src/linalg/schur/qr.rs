@@ -1,6 +1,7 @@
 //! Hessenberg reduction and the Francis double-shift QR sweeps (dlahqr), with the dlanv2
 //! standardisation of 2×2 blocks.
 
+use super::reflect::{householder, reflect_cols2, reflect_cols3, reflect_rows, rotate_cols, rotate_rows};
 use super::*;
 
 /// Reduces `h` (column-major `n×n`) to upper Hessenberg form in place by Householder
