@@ -24,11 +24,22 @@
 //!
 //! A bound that follows from step 3 alone: for every sample the discarded normalised part
 //! has 2-norm at most σ_{m+1}, hence ‖A(ρ) − A(θ(ρ))‖_F ≤ max_i s_i · σ_{m+1} · √(Σᵢ ‖Aᵢ‖_F²).
+//!
+//! This module holds the option types, the errors and [`Psm::fit`] (steps 2–4 and the data
+//! box); `map` the mapping ρ ↔ θ, the mapped affine model and its vertices (steps 5–6);
+//! `sampling` the ρ samples of ffsms's model (step 1) and the energy arithmetic of the
+//! singular values (steps 3–4).
 
-use faer::{Mat, MatRef};
-use ffsms::QuasiLpv;
-use ffsms::nalgebra::Vector4;
+use faer::Mat;
 use thiserror::Error;
+
+mod map;
+mod sampling;
+pub use map::{MappedAffine, Vertex};
+use sampling::energy_order;
+pub use sampling::{ffsms_affine_basis, reconstruction_errors, sample_scheduling};
+
+pub use formats::{Order, PsmOptions, Scaling};
 
 /// The largest m for which [`MappedAffine::vertices`] builds the 2^m vertices (2^16 = 65 536).
 pub const MAX_VERTEX_ORDER: usize = 16;
@@ -107,9 +118,6 @@ pub enum PsmError {
         m: usize,
     },
 }
-
-pub use formats::{Order, PsmOptions, Scaling};
-
 /// The PSM reduction of one data set: everything the controller file needs to map ρ to θ
 /// and to rebuild the vertices ([`Psm::record`] is its controller-file form).
 #[derive(Debug, Clone, PartialEq)]
@@ -364,238 +372,4 @@ impl Psm {
         self.upper = upper;
         Ok(())
     }
-
-    /// θ = U_mᵀ S⁻¹ (ρ − ρ̄) of step 5 (constant components contribute nothing).
-    pub fn theta(&self, rho: &[f64]) -> Result<Vec<f64>, PsmError> {
-        let l = self.components();
-        if rho.len() != l {
-            return Err(PsmError::Length {
-                what: "rho",
-                index: 0,
-                expected: l,
-                found: rho.len(),
-            });
-        }
-        let normalised: Vec<f64> = (0..l)
-            .map(|i| {
-                if self.constant_components.contains(&i) {
-                    0.0
-                } else {
-                    (rho[i] - self.means[i]) / self.scales[i]
-                }
-            })
-            .collect();
-        Ok(self
-            .directions
-            .iter()
-            .map(|u| u.iter().zip(&normalised).map(|(a, b)| a * b).sum())
-            .collect())
-    }
-
-    /// ρ̂ = ρ̄ + S U_m θ of step 5: the point of the reduced parameter set for θ.
-    pub fn rho(&self, theta: &[f64]) -> Result<Vec<f64>, PsmError> {
-        if theta.len() != self.order {
-            return Err(PsmError::Length {
-                what: "theta",
-                index: 0,
-                expected: self.order,
-                found: theta.len(),
-            });
-        }
-        Ok((0..self.components())
-            .map(|i| {
-                self.means[i]
-                    + self.scales[i]
-                        * self
-                            .directions
-                            .iter()
-                            .zip(theta)
-                            .map(|(u, t)| u[i] * t)
-                            .sum::<f64>()
-            })
-            .collect())
-    }
-
-    /// Whether θ lies in the box [lower, upper] (bounds included).
-    pub fn contains(&self, theta: &[f64]) -> bool {
-        theta.len() == self.order
-            && theta
-                .iter()
-                .zip(self.lower.iter().zip(&self.upper))
-                .all(|(t, (lo, hi))| lo <= t && t <= hi)
-    }
-
-    /// The affine model (30) A(ρ) = A₀ + Σᵢ ρᵢ Aᵢ mapped onto θ (step 5):
-    /// A(θ) = B₀ + Σⱼ θⱼ Bⱼ with B₀ = A₀ + Σᵢ ρ̄ᵢ Aᵢ and Bⱼ = Σᵢ sᵢ (U_m)ᵢⱼ Aᵢ.
-    /// `basis` holds A₁ … A_l, every matrix of A₀'s shape.
-    pub fn map_affine(&self, a0: MatRef<'_, f64>, basis: &[Mat<f64>]) -> Result<MappedAffine, PsmError> {
-        let l = self.components();
-        if basis.len() != l {
-            return Err(PsmError::Basis {
-                detail: format!(
-                    "{} matrices A_i given, the data have l = {l} components",
-                    basis.len()
-                ),
-            });
-        }
-        let (r, c) = (a0.nrows(), a0.ncols());
-        if let Some((i, a)) = basis
-            .iter()
-            .enumerate()
-            .find(|(_, a)| a.nrows() != r || a.ncols() != c)
-        {
-            return Err(PsmError::Basis {
-                detail: format!("A_{} is {}×{}, A_0 is {r}×{c}", i + 1, a.nrows(), a.ncols()),
-            });
-        }
-        let mut offset = a0.to_owned();
-        for (ai, &mean) in basis.iter().zip(&self.means) {
-            offset += ai * faer::Scale(mean);
-        }
-        let directions = self
-            .directions
-            .iter()
-            .map(|u| {
-                let mut b = Mat::<f64>::zeros(r, c);
-                for (i, ai) in basis.iter().enumerate() {
-                    let w = self.scales[i] * u[i];
-                    if w != 0.0 {
-                        b += ai * faer::Scale(w);
-                    }
-                }
-                b
-            })
-            .collect();
-        Ok(MappedAffine {
-            offset,
-            directions,
-            lower: self.lower.clone(),
-            upper: self.upper.clone(),
-        })
-    }
-}
-
-/// The reduced affine model A(θ) = B₀ + Σⱼ θⱼ Bⱼ (step 5) with its θ box (step 6).
-#[derive(Debug, Clone, PartialEq)]
-pub struct MappedAffine {
-    /// B₀ = A₀ + Σᵢ ρ̄ᵢ Aᵢ: the model at the data mean (θ = 0).
-    pub offset: Mat<f64>,
-    /// B₁ … B_m.
-    pub directions: Vec<Mat<f64>>,
-    /// Lower corner of the θ box.
-    pub lower: Vec<f64>,
-    /// Upper corner of the θ box.
-    pub upper: Vec<f64>,
-}
-
-/// One vertex Π of the θ box, (37), with its state matrix.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Vertex {
-    /// θ at the vertex.
-    pub theta: Vec<f64>,
-    /// A(θ) at the vertex.
-    pub a: Mat<f64>,
-}
-
-impl MappedAffine {
-    /// The number m of parameters θ.
-    pub fn order(&self) -> usize {
-        self.directions.len()
-    }
-
-    /// A(θ) = B₀ + Σⱼ θⱼ Bⱼ.
-    pub fn state_matrix(&self, theta: &[f64]) -> Result<Mat<f64>, PsmError> {
-        if theta.len() != self.order() {
-            return Err(PsmError::Length {
-                what: "theta",
-                index: 0,
-                expected: self.order(),
-                found: theta.len(),
-            });
-        }
-        let mut a = self.offset.clone();
-        for (b, &t) in self.directions.iter().zip(theta) {
-            a += b * faer::Scale(t);
-        }
-        Ok(a)
-    }
-
-    /// The 2^m vertices Π_k of the box, k = 0 … 2^m − 1: bit j of k set means θⱼ = upperⱼ,
-    /// clear means θⱼ = lowerⱼ (the ordering the polytopic coordinates (37)–(38) use).
-    pub fn vertices(&self) -> Result<Vec<Vertex>, PsmError> {
-        let m = self.order();
-        if m > MAX_VERTEX_ORDER {
-            return Err(PsmError::TooManyVertices { m });
-        }
-        (0..1usize << m)
-            .map(|k| {
-                let theta: Vec<f64> = (0..m)
-                    .map(|j| {
-                        if k >> j & 1 == 1 {
-                            self.upper[j]
-                        } else {
-                            self.lower[j]
-                        }
-                    })
-                    .collect();
-                let a = self.state_matrix(&theta)?;
-                Ok(Vertex { theta, a })
-            })
-            .collect()
-    }
-}
-
-/// e_m = √(Σ_{k>m} σ_k²) / √(Σ_k σ_k²) for m = 0 … len (step 3); all zeros when every σ is 0.
-pub fn reconstruction_errors(singular_values: &[f64]) -> Vec<f64> {
-    // Tail sums from the smallest value up, so that small tails are not lost to cancellation.
-    let k = singular_values.len();
-    let mut tails = vec![0.0; k + 1];
-    for m in (0..k).rev() {
-        tails[m] = tails[m + 1] + singular_values[m] * singular_values[m];
-    }
-    let total = tails[0];
-    tails
-        .iter()
-        .map(|&t| if total > 0.0 { (t / total).sqrt() } else { 0.0 })
-        .collect()
-}
-
-/// The smallest m with Σ_{k≤m} σ_k² ≥ fraction · Σ σ_k² (0 for all-zero σ), i.e. with
-/// e_m² ≤ 1 − fraction.
-fn energy_order(singular_values: &[f64], fraction: f64) -> usize {
-    let total: f64 = singular_values.iter().map(|s| s * s).sum();
-    if !(total > 0.0) {
-        return 0;
-    }
-    let mut kept = 0.0;
-    for (m, s) in singular_values.iter().enumerate() {
-        if kept >= fraction * total {
-            return m;
-        }
-        kept += s * s;
-    }
-    singular_values.len()
-}
-
-/// ρ(x) of (48) at each state x = [q₁, q₂, q̇₁, q̇₂] (25), as PSM samples (step 1).
-/// Sampling along the desired trajectory (40)–(41) means x = [q_d(t_k); q̇_d(t_k)].
-pub fn sample_scheduling(
-    lpv: &QuasiLpv,
-    states: &[Vector4<f64>],
-) -> Result<Vec<[f64; 8]>, ffsms::ModelError> {
-    states
-        .iter()
-        .map(|x| {
-            let rho = lpv.scheduling_parameters(x)?;
-            Ok(std::array::from_fn(|i| rho[i]))
-        })
-        .collect()
-}
-
-/// ffsms's affine basis (30), (48) (A₀ and A₁ … A₈) as faer matrices for
-/// [`Psm::map_affine`].
-pub fn ffsms_affine_basis() -> (Mat<f64>, Vec<Mat<f64>>) {
-    let (a0, basis) = ffsms::lpv::affine_basis();
-    let convert = |m: &ffsms::nalgebra::Matrix4<f64>| Mat::from_fn(4, 4, |i, j| m[(i, j)]);
-    (convert(&a0), basis.iter().map(convert).collect())
 }
