@@ -17,7 +17,7 @@ fn paper_plant() -> (lti::StateSpace, usize, usize) {
     };
     let model =
         formats::physical::PlantDescription::load_for_design(&path, &spec.mbpd.physical).expect("plant.ron");
-    let built = synth::mbpd_hinf::design(&spec, &model).expect("generalized plant");
+    let built = synth::mbpd_hinf::design(spec, &model).expect("generalized plant");
     let g = built.generalized;
     (g.sys().clone(), g.nmeas(), g.ncon())
 }

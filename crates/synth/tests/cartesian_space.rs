@@ -52,7 +52,7 @@ fn cartesian_mbpd_design_parses_and_keeps_the_joint_space_gains() {
     let spec = mbpd_spec(&design);
     assert_eq!(spec.space, ControlSpace::Cartesian);
     let plant = formats::PlantDescription::load_for_design(&path, &spec.physical).unwrap();
-    let cartesian = synth::mbpd::design(&spec, &plant).unwrap();
+    let cartesian = synth::mbpd::design(spec, &plant).unwrap();
     let joint = synth::mbpd::design(
         &MbPdSpec {
             space: ControlSpace::Joint,
@@ -88,7 +88,7 @@ fn cartesian_space_in_an_mbpd_hinf_design_parses_and_assembles_the_same_plant() 
     };
     assert_eq!(spec.mbpd.space, ControlSpace::Cartesian);
     let plant = formats::PlantDescription::load_for_design(&path, &spec.mbpd.physical).unwrap();
-    let cartesian = synth::mbpd_hinf::design(&spec, &plant).unwrap();
+    let cartesian = synth::mbpd_hinf::design(spec, &plant).unwrap();
     let mut joint_spec = (**spec).clone();
     joint_spec.mbpd.space = ControlSpace::Joint;
     let joint = synth::mbpd_hinf::design(&joint_spec, &plant).unwrap();

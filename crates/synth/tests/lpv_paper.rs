@@ -24,9 +24,9 @@ fn paper_mbpd_hinf_plant_as_a_single_vertex_gives_the_riccati_gamma_opt() {
         panic!("not MB-PD/H∞")
     };
     let model = PlantDescription::load_for_design(&d.path, &spec.mbpd.physical).unwrap();
-    let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
+    let g = synth::mbpd_hinf::design(spec, &model).unwrap().generalized;
     let riccati = synthesize(
-        &g.sys(),
+        g.sys(),
         g.nmeas(),
         g.ncon(),
         &HinfOptions {

@@ -44,7 +44,7 @@ fn assert_same(reference: f64, other: f64, what: &str) {
 fn paper_plant_gamma_opt_is_invariant() {
     let (_, spec, model) = paper_design();
     let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
-    let reference = gamma_opt(&g.sys(), g.nmeas(), g.ncon());
+    let reference = gamma_opt(g.sys(), g.nmeas(), g.ncon());
     assert!(reference > 1e5 && reference < 1e6, "γ_opt = {reference}");
 
     // States reversed and interleaved: x = T x̃ with T a permutation.
@@ -105,8 +105,8 @@ fn weights_written_differently_give_the_same_gamma_opt() {
         let PlantSpec::MbPdHinf(spec) = &design.file.plant else {
             unreachable!()
         };
-        let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
-        gamma_opt(&g.sys(), g.nmeas(), g.ncon())
+        let g = synth::mbpd_hinf::design(spec, &model).unwrap().generalized;
+        gamma_opt(g.sys(), g.nmeas(), g.ncon())
     };
     // The same transfer functions, gains moved between the factor and the polynomials:
     // 1000 (0.0001 s + 1)/(0.5 s + 1) = 0.2 (s + 10000)/(s + 2);
@@ -138,10 +138,10 @@ fn weights_written_differently_give_the_same_gamma_opt() {
     let PlantSpec::MbPdHinf(spec) = &other.file.plant else {
         unreachable!()
     };
-    let g = synth::mbpd_hinf::design(&spec, &model).unwrap().generalized;
+    let g = synth::mbpd_hinf::design(spec, &model).unwrap().generalized;
     assert_same(
         reference,
-        gamma_opt(&g.sys(), g.nmeas(), g.ncon()),
+        gamma_opt(g.sys(), g.nmeas(), g.ncon()),
         "weights rewritten",
     );
 }

@@ -202,14 +202,14 @@ fn plant_with_paper_weights_equals_the_block_diagram() {
     // 4 error states, W_d static, W_n 4, W_u 2, W_e 4: the 14-state plant.
     assert_eq!(p.sys().nstates(), 14);
     assert_eq!((p.sys().ninputs(), p.sys().noutputs()), (8, 10));
-    assert_same_transfer(&p.sys(), &block_diagram(&weights));
+    assert_same_transfer(p.sys(), &block_diagram(&weights));
 }
 
 #[test]
 fn plant_with_distinct_dynamic_weights_equals_the_block_diagram() {
     let weights = distinct_weights();
     let p = generalized_plant(&KP, &KD, &weights.check(N).unwrap()).unwrap();
-    assert_same_transfer(&p.sys(), &block_diagram(&weights));
+    assert_same_transfer(p.sys(), &block_diagram(&weights));
 }
 
 #[test]
@@ -247,7 +247,7 @@ fn control_enters_with_the_plus_sign_of_13() {
 #[test]
 fn partition_is_the_hinfsyn_one() {
     let p = generalized_plant(&KP, &KD, &paper_weights().check(N).unwrap()).unwrap();
-    let parts = lti::interconnect::Partition::of(&p.sys(), p.nmeas(), p.ncon()).unwrap();
+    let parts = lti::interconnect::Partition::of(p.sys(), p.nmeas(), p.ncon()).unwrap();
     assert_eq!((parts.nw(), parts.nz()), (6, 6));
     // D22 = 0, D12 = [W_u(∞); 0] = [1000·I₂; 0], D21 = [0 W_n(∞)] = [0 1000·I₄].
     assert_eq!(parts.d22, Matrix::zeros(4, 2));
