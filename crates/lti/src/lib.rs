@@ -3,7 +3,8 @@
 //! [`StateSpace`] holds a realization `ẋ = A x + B u`, `y = C x + D u` with checked
 //! dimensions. The crate provides the interconnections used to build generalized plants and
 //! closed loops (series, parallel, feedback, lower LFT `P ⋆ K`), frequency responses, the
-//! spectral abscissa and the H∞ norm by the level-set (Bruinsma–Steinbuch) method.
+//! spectral abscissa and the H∞ norm by the level-set (Bruinsma–Steinbuch) method, and the
+//! multilinear polytopic coordinates of a point of a box ([`polytope`]).
 
 #![warn(missing_docs)]
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
@@ -16,6 +17,7 @@ pub mod hinf_norm;
 pub mod interconnect;
 pub mod linalg;
 mod partitioned;
+pub mod polytope;
 pub mod rational;
 mod state_space;
 

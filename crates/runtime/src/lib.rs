@@ -35,7 +35,9 @@ pub use cartesian::{
 pub use controller::{DiscreteController, Discretisation};
 pub use error::RuntimeError;
 pub use law::{ControlLaw, JointMeasurement, JointReference};
-pub use lpv_hinf::{LpvHinfLaw, SchedulingMap, polytopic_coordinates};
+pub use lpv_hinf::{LpvHinfLaw, SchedulingMap};
+/// The polytopic coordinates (37)–(38) the LPV/H∞ law blends its vertex controllers with.
+pub use lti::polytope::polytopic_coordinates;
 pub use mbpd::MbPdLaw;
 pub use mbpd_hinf::MbPdHinfLaw;
 pub use nominal::{CoriolisTerm, NominalModel, PdGains};

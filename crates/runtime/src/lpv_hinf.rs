@@ -22,7 +22,7 @@
 //! sampled loop of the blended plant with blended ZOH controllers is unstable at interior
 //! points (|z| up to 1.0014 at 20 random points), where ZOH or backward Euler of the blended
 //! controller gives |z| ≤ 0.99992; the ideal run of `tests/tests/paper_scenario_ranking.rs`
-//! is the regression test (4e-2 to 1.6 rad RMS before, 2.5e-7 rad after).
+//! checks the blended law on that design.
 //!
 //! Strictly, this is the ZOH recursion with e^{AT} replaced by (I − TA)⁻¹ and its input
 //! matrix by T(I − TA)⁻¹B (implicit Euler with the input held over the sample), not the
@@ -39,6 +39,7 @@
 use ffsms::{QuasiLpv, ReducedModel};
 use lti::StateSpace;
 use lti::discretize::DiscretizeError;
+use lti::polytope::{clamp_to_box, polytopic_coordinates};
 use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
 
 use crate::controller::stack_blocks;
@@ -235,46 +236,6 @@ fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
     b.iter().all(|v| v.is_finite())
 }
 
-/// `value` limited to `[lower, upper]`; NaN stays NaN, and nothing panics for an empty box.
-fn clamp(value: f64, lower: f64, upper: f64) -> f64 {
-    if value < lower {
-        lower
-    } else if value > upper {
-        upper
-    } else {
-        value
-    }
-}
-
-/// The polytopic coordinates a_k of (37)–(38) of θ in the box `[lower, upper]`, multilinear
-/// interpolation. θ is first clamped to the box.
-///
-/// With t_j = (θ_j − lower_j)/(upper_j − lower_j), vertex k (k = 0..2^m) gets
-/// a_k = Π_j (t_j if bit j of k is set else 1 − t_j): bit j set means θ_j = upper_j at the
-/// vertex Π_k. Then a_k ≥ 0, Σ a_k = 1 (38) and Σ a_k Π_k = θ (37) for θ in the box.
-///
-/// `lower` and `upper` must have m = `theta.len()` entries with lower < upper, and `a` 2^m
-/// entries; with other lengths `a` is filled with NaN. A NaN in θ gives NaN weights. Does not
-/// allocate.
-pub fn polytopic_coordinates(theta: &[f64], lower: &[f64], upper: &[f64], a: &mut [f64]) {
-    let m = theta.len();
-    let vertices = u32::try_from(m).ok().and_then(|m| 1usize.checked_shl(m));
-    if lower.len() != m || upper.len() != m || vertices != Some(a.len()) {
-        a.fill(f64::NAN);
-        return;
-    }
-    // After dimension j, a[..2^(j+1)] holds the products over dimensions 0..=j.
-    a[0] = 1.0;
-    for (j, ((&th, &lo), &hi)) in theta.iter().zip(lower).zip(upper).enumerate() {
-        let t = (clamp(th, lo, hi) - lo) / (hi - lo);
-        let (clear, set) = a[..2 << j].split_at_mut(1 << j);
-        for (c, s) in clear.iter_mut().zip(set) {
-            *s = *c * t;
-            *c *= 1.0 - t;
-        }
-    }
-}
-
 /// The LPV/H∞ law (34)–(39).
 ///
 /// With x = [q; q̇], x_d = [q_d; q̇_d] and the error `y = e = x_d − x`, the vertex controllers
@@ -423,9 +384,7 @@ impl ControlLaw for LpvHinfLaw {
             return self.fail();
         };
         self.map.theta_into(&rho.into(), &mut self.theta);
-        for ((t, &lo), &hi) in self.theta.iter_mut().zip(&self.map.lower).zip(&self.map.upper) {
-            *t = clamp(*t, lo, hi);
-        }
+        clamp_to_box(&mut self.theta, &self.map.lower, &self.map.upper);
         polytopic_coordinates(&self.theta, &self.map.lower, &self.map.upper, &mut self.weights);
 
         let (n, dt) = (self.order, self.dt);

@@ -879,19 +879,6 @@ fn certify_vertex(
     })
 }
 
-/// Multilinear polytopic coordinates (37)–(38) of t ∈ [0, 1]^m: vertex k weighs
-/// Π_j (t_j if bit j of k is set, else 1 − t_j).
-pub fn multilinear_coordinates(t: &[f64]) -> Vec<f64> {
-    (0..1usize << t.len())
-        .map(|k| {
-            t.iter()
-                .enumerate()
-                .map(|(j, &tj)| if k >> j & 1 == 1 { tj } else { 1.0 - tj })
-                .product()
-        })
-        .collect()
-}
-
 /// Σ a_k M_k.
 fn blend(weights: &[f64], mats: &[&Mat<f64>]) -> Mat<f64> {
     let mut out = Mat::zeros(mats[0].nrows(), mats[0].ncols());
@@ -938,7 +925,7 @@ fn check_interior(
     let scaled_refs: Vec<&StateSpace> = scaled_controllers.iter().map(|v| &v.controller).collect();
     for _ in 0..options.interior_points {
         let t: Vec<f64> = (0..m).map(|_| rng.random::<f64>()).collect();
-        let a = multilinear_coordinates(&t);
+        let a = lti::polytope::multilinear_coordinates(&t);
         let p = blend_system(&a, &vertex_refs)?;
         let k = blend_system(&a, &controller_refs)?;
         let closed = lft_lower(&p, &k, plant.nmeas, plant.ncon).map_err(|e| e.to_string())?;
