@@ -120,12 +120,45 @@ pub struct PolytopicCertificate {
     pub lyapunov_condition: f64,
     /// Per vertex.
     pub vertices: Vec<VertexCertificate>,
-    /// Random interior points checked.
+    /// Seeded random interior points of the box checked (see `synth::lpv`).
     pub interior_points: usize,
     /// Largest closed-loop spectral abscissa over them (negative).
     pub interior_max_abscissa: f64,
     /// Largest bounded-real LMI eigenvalue with X_cl over them (negative).
     pub interior_max_lyapunov_eigenvalue: f64,
+    /// Largest closed-loop H∞ norm / γ (level-set method) over the interior points where it
+    /// was computed (at most 1 + 1e-6; NaN when no point was checked).
+    pub interior_max_norm_over_gamma: f64,
+    /// Largest relative residual of the bounded-real Riccati equation at γ (1 + 1e-6) over
+    /// the interior points where it was solved (NaN when no point was checked).
+    pub interior_max_bounded_real_residual: f64,
+    /// The interior points where the H∞-norm or bounded-real check could not be completed
+    /// in double precision, and why (stability and the X_cl LMI hold at them all).
+    pub interior_undecided: Vec<UndecidedPoint>,
+}
+
+/// A seeded interior point where a check could not be completed in double precision.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UndecidedPoint {
+    /// Its position t ∈ [0, 1]^m in the box (θ_j = lower_j + t_j (upper_j − lower_j)).
+    pub t: Vec<f64>,
+    /// The check that could not be completed.
+    pub check: UndecidedCheck,
+    /// What the computation reported.
+    pub detail: String,
+}
+
+/// The check at an interior point that could not be completed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum UndecidedCheck {
+    /// The blended closed loop, its poles or its decoupled blocks could not be computed.
+    ClosedLoop,
+    /// The level-set H∞ norm could not be computed.
+    HinfNorm,
+    /// The bounded-real Riccati equation at γ (1 + 1e-6) has no stabilising solution to
+    /// accuracy, although the attained level-set norm is within γ (1 + 1e-6).
+    BoundedReal,
 }
 
 /// The solver's outcome, in words.

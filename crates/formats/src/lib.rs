@@ -30,8 +30,8 @@ pub mod specs;
 pub mod weights;
 
 pub use certificate::{
-    ControllerRoute, HinfCertificate, LmiMargin, PolytopicCertificate, SdpReport, SdpStatus,
-    VertexCertificate,
+    ControllerRoute, HinfCertificate, LmiMargin, PolytopicCertificate, SdpReport, SdpStatus, UndecidedCheck,
+    UndecidedPoint, VertexCertificate,
 };
 pub use controller_file::{ControllerFile, ControllerKind, FORMAT, Toolchain};
 pub use design::{Design, DesignFile, PartitionedPlant, PlantSpec};

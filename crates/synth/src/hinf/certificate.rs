@@ -36,16 +36,77 @@ pub(crate) struct BoundedReal {
     pub closed_loop_abscissa: f64,
 }
 
-/// The closed loop `P ⋆ K` checked by routes independent of the synthesis: its poles, its
-/// H∞ norm by the level-set method (an attained value, at most `γ (1 + slack)`), and, on a
-/// second thread, the bounded-real Riccati equation at `γ (1 + slack)` (a proof of the upper
-/// bound). Shared by the H∞ certificate and the polytopic vertex certificates.
-///
-/// A closed loop that is exactly the direct sum of decoupled blocks (its zero pattern,
-/// [`lti::blocks::decoupled_blocks`]; e.g. a block-diagonal controller on a block-diagonal
-/// plant) is checked block by block, bit-for-bit identical blocks once: its norm is the
-/// largest of the blocks' norms, and the bounded-real lemma holds for it exactly when it
-/// holds for every block.
+/// Why a closed loop `P ⋆ K` fails [`check_closed_loop`]: a proven violation (unstable, or
+/// an attained norm above the level), or a computation that could not be completed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ClosedLoopFailure {
+    /// `P ⋆ K` could not be formed.
+    #[error("closed loop: {cause}")]
+    Interconnection {
+        /// Why.
+        cause: lti::LtiError,
+    },
+    /// The closed-loop poles could not be computed.
+    #[error("{cause}")]
+    Poles {
+        /// Why.
+        cause: lti::LtiError,
+    },
+    /// A pole is not in the open left half-plane.
+    #[error("closed loop is not stable (spectral abscissa {abscissa:.3e})")]
+    Unstable {
+        /// `max Re λ`.
+        abscissa: f64,
+    },
+    /// A decoupled block could not be extracted.
+    #[error("closed-loop block: {cause}")]
+    Block {
+        /// Why.
+        cause: lti::LtiError,
+    },
+    /// The level-set computation of the H∞ norm failed.
+    #[error("closed-loop H∞ norm: {cause}")]
+    Norm {
+        /// Why.
+        cause: lti::LtiError,
+    },
+    /// The attained H∞ norm exceeds γ (1 + slack).
+    #[error(
+        "closed-loop H∞ norm {norm:.3e} exceeds γ = {gamma:.3e} by {excess:.1e} (relative; allowed {CERTIFICATE_SLACK:.0e})"
+    )]
+    NormAboveGamma {
+        /// The attained norm.
+        norm: f64,
+        /// γ.
+        gamma: f64,
+        /// norm/γ − 1.
+        excess: f64,
+    },
+    /// The bounded-real Riccati equation has no stabilising solution to accuracy at the level.
+    #[error(
+        "bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:.0e}) = {level:.3e} does not confirm ‖P ⋆ K‖∞ < {level:.3e}: {cause}"
+    )]
+    BoundedReal {
+        /// γ (1 + slack).
+        level: f64,
+        /// What the Riccati solver found.
+        cause: crate::riccati::CareFailure,
+    },
+    /// The closed loop has no blocks to check.
+    #[error("closed loop has no blocks")]
+    NoBlocks,
+}
+
+impl ClosedLoopFailure {
+    /// Whether the failure proves that the closed loop violates the bound (unstable, or an
+    /// attained norm above γ (1 + slack)); otherwise a computation could not be completed.
+    pub fn is_proven_violation(&self) -> bool {
+        matches!(self, Self::Unstable { .. } | Self::NormAboveGamma { .. })
+    }
+}
+
+/// The closed loop `P ⋆ K` checked by routes independent of the synthesis: its poles, then
+/// [`check_norm`]. Shared by the H∞ certificate and the polytopic vertex certificates.
 pub(crate) fn check_closed_loop(
     plant: &StateSpace,
     nmeas: usize,
@@ -53,20 +114,63 @@ pub(crate) fn check_closed_loop(
     controller: &StateSpace,
     gamma: f64,
     norm_options: HinfNormOptions,
-) -> Result<ClosedLoopCheck, String> {
-    let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
-    let abscissa = closed.spectral_abscissa().map_err(|e| e.to_string())?;
+) -> Result<ClosedLoopCheck, ClosedLoopFailure> {
+    let closed = lft_lower(plant, controller, nmeas, ncon)
+        .map_err(|cause| ClosedLoopFailure::Interconnection { cause })?;
+    let abscissa = closed
+        .spectral_abscissa()
+        .map_err(|cause| ClosedLoopFailure::Poles { cause })?;
     if !(abscissa < 0.0) {
-        return Err(format!(
-            "closed loop is not stable (spectral abscissa {abscissa:.3e})"
-        ));
+        return Err(ClosedLoopFailure::Unstable { abscissa });
     }
+    let NormCheck {
+        norm,
+        ratio,
+        brl,
+        blocks,
+    } = check_norm(closed, gamma, norm_options)?;
+    Ok(ClosedLoopCheck {
+        abscissa,
+        norm,
+        ratio,
+        brl,
+        blocks,
+    })
+}
+
+/// What [`check_norm`] verified.
+pub(crate) struct NormCheck {
+    /// `‖P ⋆ K‖∞` by the level-set method (of the decoupled block where it is largest).
+    pub norm: lti::HinfNorm,
+    /// `norm / γ` (at most `1 + CERTIFICATE_SLACK`).
+    pub ratio: f64,
+    /// The bounded-real evidence over the decoupled blocks.
+    pub brl: BoundedReal,
+    /// Decoupled blocks of the closed loop (1 when it does not decouple).
+    pub blocks: usize,
+}
+
+/// The H∞ norm of a stable closed loop by the level-set method (an attained value, at most
+/// `γ (1 + slack)`), and, on a second thread, the bounded-real Riccati equation at
+/// `γ (1 + slack)` (a proof of the upper bound).
+///
+/// A closed loop that is exactly the direct sum of decoupled blocks (its zero pattern,
+/// [`lti::blocks::decoupled_blocks`]; e.g. a block-diagonal controller on a block-diagonal
+/// plant) is checked block by block, bit-for-bit identical blocks once: its norm is the
+/// largest of the blocks' norms, and the bounded-real lemma holds for it exactly when it
+/// holds for every block.
+pub(crate) fn check_norm(
+    closed: StateSpace,
+    gamma: f64,
+    norm_options: HinfNormOptions,
+) -> Result<NormCheck, ClosedLoopFailure> {
     let level = gamma * (1.0 + CERTIFICATE_SLACK);
     let blocks = lti::blocks::decoupled_blocks(&closed);
     let mut parts: Vec<StateSpace> = Vec::with_capacity(blocks.len());
     if blocks.len() > 1 {
         for b in &blocks {
-            let part = lti::blocks::sub_system(&closed, b).map_err(|e| format!("closed-loop block: {e}"))?;
+            let part =
+                lti::blocks::sub_system(&closed, b).map_err(|cause| ClosedLoopFailure::Block { cause })?;
             if !parts.iter().any(|p| lti::blocks::identical(p, &part)) {
                 parts.push(part);
             }
@@ -84,29 +188,24 @@ pub(crate) fn check_closed_loop(
             || hinf_norm(part, norm_options),
             || crate::riccati::bounded_real(part, level),
         );
-        let norm = norm.map_err(|e| format!("closed-loop H∞ norm: {e}"))?;
+        let norm = norm.map_err(|cause| ClosedLoopFailure::Norm { cause })?;
         if worst.is_none_or(|w| norm.value > w.value) {
             worst = Some(norm);
         }
         let ratio = norm.value / gamma;
         if !(ratio <= 1.0 + CERTIFICATE_SLACK) {
-            return Err(format!(
-                "closed-loop H∞ norm {:.3e} exceeds γ = {gamma:.3e} by {:.1e} (relative; allowed {CERTIFICATE_SLACK:.0e})",
-                norm.value,
-                ratio - 1.0
-            ));
+            return Err(ClosedLoopFailure::NormAboveGamma {
+                norm: norm.value,
+                gamma,
+                excess: ratio - 1.0,
+            });
         }
-        let solution = solution.map_err(|e| {
-            format!(
-                "bounded-real lemma at γ (1 + {CERTIFICATE_SLACK:.0e}) = {level:.3e} does not confirm ‖P ⋆ K‖∞ < {level:.3e}: {e}"
-            )
-        })?;
+        let solution = solution.map_err(|cause| ClosedLoopFailure::BoundedReal { level, cause })?;
         brl.residual = brl.residual.max(solution.residual);
         brl.closed_loop_abscissa = brl.closed_loop_abscissa.max(solution.closed_loop_abscissa);
     }
-    let norm = worst.ok_or_else(|| "closed loop has no blocks".to_string())?;
-    Ok(ClosedLoopCheck {
-        abscissa,
+    let norm = worst.ok_or(ClosedLoopFailure::NoBlocks)?;
+    Ok(NormCheck {
         norm,
         ratio: norm.value / gamma,
         brl,
@@ -150,7 +249,7 @@ pub(crate) fn certify(
         ratio,
         brl,
         blocks,
-    } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options)?;
+    } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options).map_err(|e| e.to_string())?;
     Ok(HinfCertificate {
         gamma,
         gamma_opt: bracket.gamma_opt,

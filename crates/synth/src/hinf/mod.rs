@@ -41,8 +41,9 @@ use lti::interconnect::{Partition, lft_lower};
 use lti::{HinfNormOptions, StateSpace, hinf_norm};
 
 use bracket::{Bracket, LowerReason, Next, Outcome};
+pub use certificate::ClosedLoopFailure;
 use certificate::{Bracketed, certify};
-pub(crate) use certificate::{ClosedLoopCheck, check_closed_loop};
+pub(crate) use certificate::{ClosedLoopCheck, NormCheck, check_closed_loop, check_norm};
 pub use certificate::{ControllerRoute, HinfCertificate};
 pub use error::HinfError;
 use normalize::Normalized;

@@ -13,11 +13,7 @@ use lti::interconnect::Partition;
 
 use super::LpvError;
 use super::lmi::identity;
-use crate::sdp::{Affine, LmiMargin, Problem, SdpError, SdpSettings};
-
-fn sdp(e: SdpError) -> LpvError {
-    LpvError::Sdp(e.to_string())
-}
+use crate::sdp::{Affine, LmiMargin, Problem, SdpSettings};
 
 /// The common closed-loop Lyapunov matrix and the factors it is built from.
 #[derive(Debug, Clone)]
@@ -30,24 +26,29 @@ pub struct Lyapunov {
     pub n: Mat<f64>,
 }
 
+/// The fixed margin of the second, norm-minimising controller problem, relative to the best
+/// margin of the first.
+const NORM_STEP_MARGIN: f64 = 0.5;
+
+/// The second problem's answer is taken when its LMI's smallest eigenvalue stays above
+/// −this × the best margin (solver inaccuracy); otherwise the first problem's answer is.
+const NORM_STEP_LOSS: f64 = 0.25;
+
+/// σ_min(I − S R) below this times max(1, σ_max) counts as singular.
+const COUPLING_SINGULAR_TOL: f64 = 1e-14;
+
 /// X_cl from R and S, with M Nᵀ = I − R S. The factors are balanced from the SVD
 /// I − S R = U Σ Vᵀ: N = U Σ^½, M = V Σ^½, so that neither is much larger than the other;
 /// then Z = −Nᵀ R M⁻ᵀ.
 pub fn closed_loop_lyapunov(r: &Mat<f64>, s: &Mat<f64>) -> Result<Lyapunov, LpvError> {
     let n = r.nrows();
     let i_sr = identity(n) - s * r;
-    let svd = i_sr.svd().map_err(|_| LpvError::Numerical {
-        what: "SVD of I − S R did not converge".into(),
-    })?;
+    let svd = i_sr.svd().map_err(|_| LpvError::Svd { of: "I − S R" })?;
     let sigma: Vec<f64> = (0..n).map(|i| svd.S()[i]).collect();
     if let Some(&smallest) = sigma.last()
-        && !(smallest > 1e-14 * sigma[0].max(1.0))
+        && !(smallest > COUPLING_SINGULAR_TOL * sigma[0].max(1.0))
     {
-        return Err(LpvError::Numerical {
-            what: format!(
-                "I − S R is singular (σ_min = {smallest:.3e}): the coupling [R I; I S] ⪰ 0 is tight; increase the back-off"
-            ),
-        });
+        return Err(LpvError::CouplingSingular { sigma_min: smallest });
     }
     let u = svd.U();
     let v = svd.V();
@@ -98,8 +99,8 @@ fn closed_loop(p: &Partition, omega: &Affine, k: usize) -> Result<ClosedLoop, Lp
     let c_t = place(k + nmeas, n + k, &[(0, n, &eye_k), (k, 0, &p.c2)]);
     let d12_t = place(nz, k + ncon, &[(0, k, &p.d12)]);
     let d21_t = place(k + nmeas, nw, &[(k, 0, &p.d21)]);
-    let term = |l: &Mat<f64>, r: &Mat<f64>| omega.left(l).and_then(|x| x.right(r)).map_err(sdp);
-    let plus = |c: &Mat<f64>, x: Affine| Affine::constant(c.clone()).add(&x).map_err(sdp);
+    let term = |l: &Mat<f64>, r: &Mat<f64>| omega.left(l).and_then(|x| x.right(r));
+    let plus = |c: &Mat<f64>, x: Affine| Affine::constant(c.clone()).add(&x);
     Ok(ClosedLoop {
         a: plus(&a0, term(&b_t, &c_t)?)?,
         b: plus(&b0, term(&b_t, &d21_t)?)?,
@@ -117,14 +118,13 @@ fn bounded_real_matrix(
     nw: usize,
     nz: usize,
 ) -> Result<Affine, LpvError> {
-    let xa = cl.a.left(x).map_err(sdp)?;
-    let xb = cl.b.left(x).map_err(sdp)?;
-    Affine::block(&[
-        vec![xa.herm().map_err(sdp)?, xb.clone(), cl.c.transpose()],
+    let xa = cl.a.left(x)?;
+    let xb = cl.b.left(x)?;
+    Ok(Affine::block(&[
+        vec![xa.herm()?, xb.clone(), cl.c.transpose()],
         vec![xb.transpose(), Affine::identity(nw, -gamma), cl.d.transpose()],
         vec![cl.c.clone(), cl.d.clone(), Affine::identity(nz, -gamma)],
-    ])
-    .map_err(sdp)
+    ])?)
 }
 
 /// One vertex controller and how it was found.
@@ -172,68 +172,66 @@ pub fn vertex_controller(
         let pick = |r0: usize, c0: usize, rows: usize, cols: usize| -> Result<Affine, LpvError> {
             let left = Mat::from_fn(rows, n + ncon, |i, j| if j == r0 + i { 1.0 } else { 0.0 });
             let right = Mat::from_fn(n + nmeas, cols, |i, j| if i == c0 + j { 1.0 } else { 0.0 });
-            h.left(&left).and_then(|x| x.right(&right)).map_err(sdp)
+            Ok(h.left(&left)?.right(&right)?)
         };
         let a_hat = pick(0, 0, n, n)?;
         let b_hat = pick(0, n, n, nmeas)?;
         let c_hat = pick(n, 0, ncon, n)?;
         let d_hat = pick(n, n, ncon, nmeas)?;
-        let plus = |c: Mat<f64>, x: Affine| cst(c).add(&x).map_err(sdp);
-        let b2c = c_hat.left(&p.b2).map_err(sdp)?;
-        let b11 = plus(&p.a * r, b2c)?.herm().map_err(sdp)?;
-        let b12 = plus(p.a.clone(), d_hat.left(&p.b2).and_then(|x| x.right(&p.c2)).map_err(sdp)?)?
+        let plus = |c: Mat<f64>, x: Affine| cst(c).add(&x);
+        let b2c = c_hat.left(&p.b2)?;
+        let b11 = plus(&p.a * r, b2c)?.herm()?;
+        let b12 = plus(p.a.clone(), d_hat.left(&p.b2).and_then(|x| x.right(&p.c2))?)?
             .add(&a_hat.transpose())
-            .map_err(sdp)?;
-        let b13 = plus(p.b1.clone(), d_hat.left(&p.b2).and_then(|x| x.right(&p.d21)).map_err(sdp)?)?;
-        let b14 = plus(&p.c1 * r, c_hat.left(&p.d12).map_err(sdp)?)?.transpose();
-        let b22 = plus(s * &p.a, b_hat.right(&p.c2).map_err(sdp)?)?.herm().map_err(sdp)?;
-        let b23 = plus(s * &p.b1, b_hat.right(&p.d21).map_err(sdp)?)?;
-        let b24 = plus(p.c1.clone(), d_hat.left(&p.d12).and_then(|x| x.right(&p.c2)).map_err(sdp)?)?.transpose();
-        let b34 = plus(p.d11.clone(), d_hat.left(&p.d12).and_then(|x| x.right(&p.d21)).map_err(sdp)?)?.transpose();
+            ?;
+        let b13 = plus(p.b1.clone(), d_hat.left(&p.b2).and_then(|x| x.right(&p.d21))?)?;
+        let b14 = plus(&p.c1 * r, c_hat.left(&p.d12)?)?.transpose();
+        let b22 = plus(s * &p.a, b_hat.right(&p.c2)?)?.herm()?;
+        let b23 = plus(s * &p.b1, b_hat.right(&p.d21)?)?;
+        let b24 = plus(p.c1.clone(), d_hat.left(&p.d12).and_then(|x| x.right(&p.c2))?)?.transpose();
+        let b34 = plus(p.d11.clone(), d_hat.left(&p.d12).and_then(|x| x.right(&p.d21))?)?.transpose();
         let m = Affine::block(&[
             vec![b11, b12.clone(), b13.clone(), b14.clone()],
             vec![b12.transpose(), b22, b23.clone(), b24.clone()],
             vec![b13.transpose(), b23.transpose(), Affine::identity(nw, -gamma), b34.clone()],
             vec![b14.transpose(), b24.transpose(), b34.transpose(), Affine::identity(nz, -gamma)],
         ])
-        .map_err(sdp)?;
+        ?;
         let dim = m.shape().0;
         let margin = match fixed_margin {
             Some(value) => Affine::identity(dim, value),
             None => Affine::scalar(t, identity(dim)),
         };
-        let f = m.scale(-1.0).add(&margin.scale(-1.0)).map_err(sdp)?;
-        problem.lmi("bounded-real lemma (changed variables)", f).map_err(sdp)?;
+        let f = m.scale(-1.0).add(&margin.scale(-1.0))?;
+        problem.lmi("bounded-real lemma (changed variables)", f)?;
         let (rows, cols) = (n + ncon, n + nmeas);
         let size = |k: usize| match fixed_margin {
             Some(_) => Affine::scalar(t, identity(k)),
             None => Affine::identity(k, bound),
         };
-        let norm = Affine::block(&[vec![size(rows), h.clone()], vec![h.transpose(), size(cols)]]).map_err(sdp)?;
-        problem.lmi("‖[Â B̂; Ĉ D̂]‖₂ bound", norm).map_err(sdp)?;
+        let norm = Affine::block(&[vec![size(rows), h.clone()], vec![h.transpose(), size(cols)]])?;
+        problem.lmi("‖[Â B̂; Ĉ D̂]‖₂ bound", norm)?;
         Ok((problem, hat, t))
     };
 
     let (mut margin_problem, _, t) = build(None)?;
     margin_problem.minimize_scalar(t, -1.0);
     margin_problem.upper_bound(t, gamma);
-    let first = margin_problem.solve(settings).map_err(sdp)?;
+    let first = margin_problem.solve(settings)?;
     // The certificate judges the controller; what counts here is the LMI's actual smallest
     // eigenvalue at the returned point, whatever the solver's accuracy flag.
     let best = first.scalar(t);
     let actual = first.report.lmis[0].min_eigenvalue + best;
     if !(actual > 0.0) {
-        return Err(LpvError::Reconstruction {
-            detail: format!(
-                "no controller satisfies the bounded-real LMI at this vertex with the common R, S (best margin {actual:.3e}, solver {:?})",
-                first.report.status
-            ),
+        return Err(LpvError::NoVertexController {
+            margin: actual,
+            status: first.report.status,
         });
     }
-    let (mut norm_problem, hat, size) = build(Some(0.5 * actual))?;
+    let (mut norm_problem, hat, size) = build(Some(NORM_STEP_MARGIN * actual))?;
     norm_problem.minimize_scalar(size, 1.0);
-    let second = norm_problem.solve(settings).map_err(sdp)?;
-    let chosen = if second.report.lmis[0].min_eigenvalue > -0.25 * actual {
+    let second = norm_problem.solve(settings)?;
+    let chosen = if second.report.lmis[0].min_eigenvalue > -NORM_STEP_LOSS * actual {
         &second
     } else {
         &first
@@ -244,9 +242,11 @@ pub fn vertex_controller(
     let c_hat = h.as_ref().submatrix(n, 0, ncon, n).to_owned();
     let dk = h.as_ref().submatrix(n, n, ncon, nmeas).to_owned();
     // Invert the change of variables.
-    let solve = |name: &str, a: &Mat<f64>, b: &Mat<f64>| {
-        lti::linalg::solve(name, a.as_ref(), b.as_ref())
-            .map_err(|e| LpvError::Numerical { what: e.to_string() })
+    let solve = |name: &'static str, a: &Mat<f64>, b: &Mat<f64>| {
+        lti::linalg::solve(name, a.as_ref(), b.as_ref()).map_err(|source| LpvError::Linalg {
+            what: "inverting the change of variables",
+            source,
+        })
     };
     let mt = t_(&lyapunov.m);
     // C_K Mᵀ = Ĉ − D_K C2 R  ⇒  C_K = ((M)⁻¹ (Ĉ − D_K C2 R)ᵀ)ᵀ
@@ -256,8 +256,10 @@ pub fn vertex_controller(
         &a_hat - &lyapunov.n * &bk * &p.c2 * r - s * &p.b2 * &ck * &mt - s * (&p.a + &p.b2 * &dk * &p.c2) * r;
     let ak_mt = solve("N", &lyapunov.n, &rest)?;
     let ak = t_(&solve("M", &lyapunov.m, &t_(&ak_mt))?);
-    let controller =
-        StateSpace::new(ak, bk, ck, dk).map_err(|e| LpvError::Numerical { what: e.to_string() })?;
+    let controller = StateSpace::new(ak, bk, ck, dk).map_err(|source| LpvError::Linalg {
+        what: "the vertex controller's realization",
+        source,
+    })?;
     Ok(VertexController { controller })
 }
 
@@ -277,8 +279,10 @@ pub fn bounded_real_margin(
     ]);
     let cl = closed_loop(p, &Affine::constant(omega), order)?;
     let m = bounded_real_matrix(&cl, x_cl, gamma, p.nw(), p.nz())?.value(&[]);
-    let eig = lti::linalg::symmetric_eigenvalues(m.as_ref())
-        .map_err(|e| LpvError::Numerical { what: e.to_string() })?;
+    let eig = lti::linalg::symmetric_eigenvalues(m.as_ref()).map_err(|source| LpvError::Linalg {
+        what: "eigenvalues of the bounded-real matrix with X_cl",
+        source,
+    })?;
     let max = eig.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let size = eig.iter().fold(0.0_f64, |a, v| a.max(v.abs()));
     Ok(LmiMargin {
