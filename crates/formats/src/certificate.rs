@@ -120,7 +120,8 @@ pub struct PolytopicCertificate {
     pub lyapunov_condition: f64,
     /// Per vertex.
     pub vertices: Vec<VertexCertificate>,
-    /// Seeded random interior points of the box checked (see `synth::lpv`).
+    /// Seeded random interior points of the box checked (see `synth::lpv`; 0 when the
+    /// vertices do not form a box of dimension at least 1).
     pub interior_points: usize,
     /// Largest closed-loop spectral abscissa over them (negative).
     pub interior_max_abscissa: f64,

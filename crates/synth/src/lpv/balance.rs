@@ -11,15 +11,21 @@
 use faer::{Mat, Side};
 use lti::interconnect::Partition;
 
-/// T of the module docs for X, Y ⪰ 0 (regularised by 1e-10 of their norms, the spread of
-/// Λ limited to 1e12), or `None` when a factorisation fails.
+/// Added to the diagonals of X and Y, relative to their Frobenius norms, before factorising.
+const REGULARISATION: f64 = 1e-10;
+
+/// The smallest entry of Λ relative to the largest (the spread of Λ is at most 1e12).
+const SPREAD_LIMIT: f64 = 1e-12;
+
+/// T of the module docs for X, Y ⪰ 0 (regularised by [`REGULARISATION`] of their norms, the
+/// spread of Λ limited by [`SPREAD_LIMIT`]), or `None` when a factorisation fails.
 pub fn balancing_transform(x: &Mat<f64>, y: &Mat<f64>) -> Option<(Mat<f64>, Mat<f64>)> {
     let n = x.nrows();
     let reg = |m: &Mat<f64>| {
         let size = lti::linalg::norm_fro(m.as_ref()).max(f64::MIN_POSITIVE);
         let mut r = lti::linalg::symmetric_part(m.as_ref());
         for i in 0..n {
-            r[(i, i)] += 1e-10 * size;
+            r[(i, i)] += REGULARISATION * size;
         }
         r
     };
@@ -35,7 +41,7 @@ pub fn balancing_transform(x: &Mat<f64>, y: &Mat<f64>) -> Option<(Mat<f64>, Mat<
     if !(largest > 0.0) || !largest.is_finite() {
         return None;
     }
-    let lambda: Vec<f64> = (0..n).map(|i| s[i].max(1e-12 * largest)).collect();
+    let lambda: Vec<f64> = (0..n).map(|i| s[i].max(SPREAD_LIMIT * largest)).collect();
     let l_inv = lti::linalg::inverse("L", l.as_ref()).ok()?;
     let t = Mat::from_fn(n, n, |i, j| lambda[i].powf(0.25) * u[(j, i)]) * &l_inv;
     let t_inv = &l * Mat::from_fn(n, n, |i, j| u[(i, j)] / lambda[j].powf(0.25));

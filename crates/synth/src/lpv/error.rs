@@ -233,3 +233,54 @@ fn chain(error: &LpvError) -> String {
     }
     text
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::error::Error as _;
+
+    fn lti_error() -> lti::LtiError {
+        lti::LtiError::NoConvergence { routine: "QR" }
+    }
+
+    /// Each variant with a source names its own step only; [`chain`] prints the source once.
+    #[test]
+    fn messages_do_not_repeat_their_source() {
+        let inner = LpvError::Linalg {
+            what: "the test step",
+            source: lti_error(),
+        };
+        let errors = [
+            LpvError::Partition {
+                vertex: 2,
+                source: lti_error(),
+            },
+            LpvError::Sdp(SdpError::NonFinite { name: "F".into() }),
+            LpvError::AtVertex {
+                vertex: 1,
+                source: Box::new(inner.clone()),
+            },
+            LpvError::VertexCertificate {
+                vertex: 0,
+                source: ClosedLoopFailure::Unstable { abscissa: 1.0 },
+            },
+            LpvError::Interior {
+                t: vec![0.5],
+                source: ClosedLoopFailure::Norm { cause: lti_error() },
+            },
+            LpvError::Certificate {
+                gamma_lmi: 1.0,
+                gamma: 1.02,
+                source: Box::new(inner.clone()),
+            },
+            inner,
+        ];
+        for e in &errors {
+            let source = e.source().expect("every listed variant has a source").to_string();
+            let text = e.to_string();
+            assert!(!text.contains(&source), "{text:?} repeats {source:?}");
+            let full = chain(e);
+            assert_eq!(full.matches(&source).count(), 1, "{full:?}");
+        }
+    }
+}

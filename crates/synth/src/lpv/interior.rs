@@ -1,7 +1,7 @@
 //! Step 5 inside the box: the closed loops of blended plants with blended controllers at
 //! seeded random interior points, given the same checks as a vertex.
 //!
-//! At each point t ∈ [0, 1]^m (only when the 2^m vertices form a box) the vertex plants and
+//! At each point t ∈ [0, 1]^m (only when the 2^m vertices form a box, m ≥ 1) the vertex plants and
 //! the vertex controllers are blended with the multilinear coordinates (37)–(38) of t, and the
 //! closed loop must be stable, its level-set H∞ norm at most γ (1 + 1e-6), the bounded-real
 //! Riccati equation at γ (1 + 1e-6) solvable, and the bounded-real LMI with the common X_cl
@@ -37,6 +37,8 @@ fn undecided_check(failure: &ClosedLoopFailure) -> UndecidedCheck {
 
 /// What the interior points showed (NaN maxima when no point was checked).
 pub(super) struct Interior {
+    /// Points checked (0 unless the vertices form a box of dimension at least 1).
+    pub points: usize,
     /// Largest closed-loop spectral abscissa (negative).
     pub max_abscissa: f64,
     /// Largest eigenvalue of the bounded-real LMI with X_cl (negative).
@@ -84,8 +86,9 @@ pub(super) fn check_interior(
     gamma_scaled: f64,
 ) -> Result<Interior, LpvError> {
     let vertices = blends.plant.vertices.len();
-    if !vertices.is_power_of_two() || count == 0 {
+    if !vertices.is_power_of_two() || vertices < 2 || count == 0 {
         return Ok(Interior {
+            points: 0,
             max_abscissa: f64::NAN,
             max_lyapunov_eigenvalue: f64::NAN,
             max_norm_over_gamma: f64::NAN,
@@ -103,6 +106,7 @@ pub(super) fn check_interior(
         .map(|t| check_point(blends, t, gamma, gamma_scaled))
         .collect::<Result<Vec<_>, _>>()?;
     let mut interior = Interior {
+        points: count,
         max_abscissa: f64::NEG_INFINITY,
         max_lyapunov_eigenvalue: f64::NEG_INFINITY,
         max_norm_over_gamma: f64::NEG_INFINITY,
@@ -207,4 +211,54 @@ fn blend_system<'s>(
         what: "a blended realization",
         source,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Only instability and an attained norm above γ are violations; every other failure is
+    /// an undecided check of its own kind.
+    #[test]
+    fn failures_are_violations_or_undecided_checks() {
+        let lti = || lti::LtiError::NoConvergence { routine: "QR" };
+        let care = crate::riccati::CareFailure::IllConditionedBasis { condition: 1e17 };
+        let cases = [
+            (ClosedLoopFailure::Unstable { abscissa: 0.1 }, None),
+            (
+                ClosedLoopFailure::NormAboveGamma {
+                    norm: 2.0,
+                    gamma: 1.0,
+                    excess: 1.0,
+                },
+                None,
+            ),
+            (
+                ClosedLoopFailure::Norm { cause: lti() },
+                Some(UndecidedCheck::HinfNorm),
+            ),
+            (
+                ClosedLoopFailure::BoundedReal {
+                    level: 1.0,
+                    cause: care,
+                },
+                Some(UndecidedCheck::BoundedReal),
+            ),
+            (
+                ClosedLoopFailure::Poles { cause: lti() },
+                Some(UndecidedCheck::ClosedLoop),
+            ),
+            (
+                ClosedLoopFailure::Block { cause: lti() },
+                Some(UndecidedCheck::ClosedLoop),
+            ),
+            (ClosedLoopFailure::NoBlocks, Some(UndecidedCheck::ClosedLoop)),
+        ];
+        for (failure, undecided) in cases {
+            assert_eq!(failure.is_proven_violation(), undecided.is_none(), "{failure:?}");
+            if let Some(check) = undecided {
+                assert_eq!(undecided_check(&failure), check, "{failure:?}");
+            }
+        }
+    }
 }

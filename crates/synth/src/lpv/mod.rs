@@ -137,7 +137,7 @@ fn synthesize_in_coordinates(
         let gamma = gamma_lmi_user * factor;
         progress(&format!("vertex controllers and certificates at γ = {gamma:.4e}"));
         match deliver(plant, scaling, parts, gamma_lmi.gamma_scaled * factor, options) {
-            Ok(delivered) => return Ok(design(delivered, gamma, gamma_lmi, scaling, options)),
+            Ok(delivered) => return Ok(design(delivered, gamma, gamma_lmi, scaling)),
             Err(_) if raise < options.max_raises => raise += 1,
             Err(source) => {
                 return Err(LpvError::Certificate {
@@ -156,7 +156,6 @@ fn design(
     gamma: f64,
     gamma_lmi: gamma::GammaLmi,
     scaling: &Scaling,
-    options: &LpvOptions,
 ) -> PolytopicDesign {
     let vertices = delivered
         .vertices
@@ -181,7 +180,7 @@ fn design(
             centring_problem: delivered.centring_problem,
             lyapunov_condition: delivered.lyapunov_condition,
             vertices,
-            interior_points: options.interior_points,
+            interior_points: interior.points,
             interior_max_abscissa: interior.max_abscissa,
             interior_max_lyapunov_eigenvalue: interior.max_lyapunov_eigenvalue,
             interior_max_norm_over_gamma: interior.max_norm_over_gamma,

@@ -6,6 +6,9 @@ use faer::Mat;
 use super::SdpError;
 use super::affine::{Affine, MatVar, ScalarVar, SymVar};
 
+/// Largest asymmetry max |F − Fᵀ|, relative to the largest entry, of an LMI's data.
+const ASYMMETRY_TOL: f64 = 1e-9;
+
 pub use formats::{LmiMargin, SdpReport, SdpSettings, SdpStatus};
 
 /// An SDP: minimise cᵀx subject to LMIs F_i(x) ⪰ 0 and scalar bounds.
@@ -122,7 +125,7 @@ impl Problem {
                 }
             }
         }
-        if asymmetry > 1e-9 * size.max(f64::MIN_POSITIVE) {
+        if asymmetry > ASYMMETRY_TOL * size.max(f64::MIN_POSITIVE) {
             return Err(SdpError::NotSymmetric {
                 name,
                 asymmetry,
