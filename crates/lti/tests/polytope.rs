@@ -98,3 +98,16 @@ fn inconsistent_lengths_give_nan() {
     polytopic_coordinates(&[0.5, 0.5], &[0.0], &[1.0, 1.0], &mut a);
     assert!(a.iter().all(|v| v.is_nan()));
 }
+
+#[test]
+fn theta_outside_the_box_is_clamped() {
+    let (lower, upper) = ([-1.0, 0.0, 2.0], [1.0, 4.0, 3.0]);
+    let mut outside = [0.0; 8];
+    let mut clamped = [0.0; 8];
+    polytopic_coordinates(&[5.0, 1.0, -7.0], &lower, &upper, &mut outside);
+    polytopic_coordinates(&[1.0, 1.0, 2.0], &lower, &upper, &mut clamped);
+    assert_eq!(outside, clamped);
+    // Beyond a corner in every direction: that corner's weight is 1.
+    polytopic_coordinates(&[-3.0, 9.0, 1e300], &lower, &upper, &mut outside);
+    assert_eq!(outside, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+}

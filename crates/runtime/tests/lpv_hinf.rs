@@ -9,101 +9,13 @@ use lti::{Matrix, StateSpace};
 use nalgebra::{Matrix2x4, Vector2, Vector4};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use runtime::{
-    ControlLaw, JointMeasurement, JointReference, LpvHinfLaw, RuntimeError, SchedulingMap,
-    polytopic_coordinates,
-};
+use runtime::{ControlLaw, JointMeasurement, JointReference, LpvHinfLaw, RuntimeError, SchedulingMap};
 
 const H_CM: f64 = 25.0;
 const DT: f64 = 1e-3;
 
 fn model() -> ReducedModel {
     ReducedModel::new(&Parameters::nominal()).unwrap()
-}
-
-/// Corner k of the box: bit j of k set means upper_j.
-fn corner(k: usize, lower: &[f64], upper: &[f64]) -> Vec<f64> {
-    (0..lower.len())
-        .map(|j| if k >> j & 1 == 1 { upper[j] } else { lower[j] })
-        .collect()
-}
-
-fn random_box(rng: &mut ChaCha8Rng, m: usize) -> (Vec<f64>, Vec<f64>) {
-    let lower: Vec<f64> = (0..m).map(|_| rng.random_range(-10.0..10.0)).collect();
-    let upper = lower.iter().map(|lo| lo + rng.random_range(1e-3..20.0)).collect();
-    (lower, upper)
-}
-
-#[test]
-fn polytopic_coordinates_are_convex_and_reproduce_theta() {
-    let mut rng = ChaCha8Rng::seed_from_u64(37);
-    for m in 1..=5 {
-        for _ in 0..200 {
-            let (lower, upper) = random_box(&mut rng, m);
-            let theta: Vec<f64> = lower
-                .iter()
-                .zip(&upper)
-                .map(|(&lo, &hi)| rng.random_range(lo..=hi))
-                .collect();
-            let mut a = vec![0.0; 1 << m];
-            polytopic_coordinates(&theta, &lower, &upper, &mut a);
-            assert!(a.iter().all(|&ak| ak >= 0.0), "{a:?}");
-            let sum: f64 = a.iter().sum();
-            assert!((sum - 1.0).abs() <= 1e-14, "m = {m}: Σ a = {sum}");
-            for (j, &th) in theta.iter().enumerate() {
-                let reproduced: f64 = a
-                    .iter()
-                    .enumerate()
-                    .map(|(k, ak)| ak * corner(k, &lower, &upper)[j])
-                    .sum();
-                assert!(
-                    (reproduced - th).abs() <= 1e-12,
-                    "m = {m}, θ_{j}: {reproduced} vs {th}"
-                );
-            }
-        }
-    }
-}
-
-#[test]
-fn at_a_vertex_exactly_one_weight_is_one() {
-    let mut rng = ChaCha8Rng::seed_from_u64(38);
-    for m in 1..=5 {
-        let (lower, upper) = random_box(&mut rng, m);
-        for k in 0..1 << m {
-            let mut a = vec![f64::NAN; 1 << m];
-            polytopic_coordinates(&corner(k, &lower, &upper), &lower, &upper, &mut a);
-            for (i, &ai) in a.iter().enumerate() {
-                assert_eq!(ai, if i == k { 1.0 } else { 0.0 }, "m = {m}, vertex {k}: {a:?}");
-            }
-        }
-    }
-}
-
-#[test]
-fn theta_outside_the_box_is_clamped() {
-    let (lower, upper) = ([-1.0, 0.0, 2.0], [1.0, 4.0, 3.0]);
-    let mut outside = [0.0; 8];
-    let mut clamped = [0.0; 8];
-    polytopic_coordinates(&[5.0, 1.0, -7.0], &lower, &upper, &mut outside);
-    polytopic_coordinates(&[1.0, 1.0, 2.0], &lower, &upper, &mut clamped);
-    assert_eq!(outside, clamped);
-    // Beyond a corner in every direction: that corner's weight is 1.
-    polytopic_coordinates(&[-3.0, 9.0, 1e300], &lower, &upper, &mut outside);
-    assert_eq!(outside, [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
-}
-
-#[test]
-fn polytopic_coordinates_with_inconsistent_lengths_are_nan() {
-    let mut a = [0.0; 4];
-    polytopic_coordinates(&[0.5, 0.5], &[0.0], &[1.0, 1.0], &mut a);
-    assert!(a.iter().all(|v| v.is_nan()));
-    let mut a = [0.0; 3];
-    polytopic_coordinates(&[0.5, 0.5], &[0.0, 0.0], &[1.0, 1.0], &mut a);
-    assert!(a.iter().all(|v| v.is_nan()));
-    let mut a = [0.0; 2];
-    polytopic_coordinates(&[f64::NAN], &[0.0], &[1.0], &mut a);
-    assert!(a.iter().all(|v| v.is_nan()));
 }
 
 fn unit(i: usize) -> Vec<f64> {
