@@ -60,6 +60,18 @@ pub struct HinfNorm {
 }
 
 /// H∞ norm of a stable system; an unstable system is an error ([`LtiError::Unstable`]).
+///
+/// **Purpose.** `‖G‖∞ = sup_ω σ̄(G(jω))` with the frequency where it is attained.
+///
+/// **Method.** The level-set (Bruinsma–Steinbuch) iteration: at a level γ below the norm the
+/// Hamiltonian `M(γ)` has imaginary eigenvalues `jω`; σ̄ is evaluated at the midpoints of the
+/// intervals they bound, and the largest value found is the next level.
+///
+/// **Numerical aspects.** The returned `value` is attained (a lower bound); `upper` is the last
+/// level whose `M(γ)` showed no imaginary eigenvalue in double precision, an upper bound in
+/// exact arithmetic that a second route should confirm where a proof is needed.
+///
+/// **Errors.** [`LtiError::Unstable`] for an unstable system; a failed eigenvalue computation.
 pub fn hinf_norm(g: &StateSpace, options: HinfNormOptions) -> Result<HinfNorm, LtiError> {
     let poles = g.poles()?;
     let abscissa = poles.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);

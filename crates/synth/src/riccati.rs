@@ -125,6 +125,21 @@ const MAX_SIGN_ITERATIONS: usize = 60;
 const AXIS_MARGIN: f64 = 1e-8;
 
 /// Solves `AᵀX + XA + XRX + Q = 0` for the stabilising `X` (see the module documentation).
+///
+/// **Purpose.** The stabilising solution of an algebraic Riccati equation with symmetric `R`
+/// and `Q` (the X∞, Y∞, H2 and bounded-real equations of the H∞ synthesis).
+///
+/// **Method.** The stable invariant subspace `[U₁₁; U₂₁]` of the Hamiltonian
+/// `[A R; −Q −Aᵀ]` by an ordered real Schur form, `X = U₂₁ U₁₁⁻¹`, then at most
+/// `MAX_NEWTON_STEPS` Newton (Kleinman) steps while they lower the residual; the matrix sign
+/// function when the Schur route's `X` fails its checks.
+///
+/// **Numerical aspects.** Refused when a Hamiltonian eigenvalue lies within `AXIS_MARGIN` of
+/// the imaginary axis, when `U₁₁` is too ill-conditioned for `X` to carry any accuracy, or
+/// when the residual or the closed-loop abscissa of `A + R X` says `X` is not the stabilising
+/// solution; the solution records its residual, basis condition and route.
+///
+/// **Errors.** [`CareFailure`], with the numbers that decided it.
 pub fn care(a: MatRef<'_, f64>, r: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<CareSolution, CareFailure> {
     let n = a.nrows();
     if n == 0 {
