@@ -12,7 +12,7 @@ use crate::error::{FormatError, io};
 use crate::matrix_rows::MatrixRows;
 use crate::physical::PlantDescription;
 use crate::psm::PsmRecord;
-use crate::ron_text::{locate_field, parse_ron, write_ron_atomically};
+use crate::ron_text::{parse_ron, write_ron_atomically};
 use crate::specs::MbPdDesign;
 
 /// Format tag of controller files. Version 2 holds the certificate records of
@@ -313,16 +313,9 @@ impl ControllerFile {
                 expected: FORMAT,
             });
         }
-        let file: Self = parse_ron(path, &source)?;
-        if file.format != FORMAT {
-            return Err(FormatError::Invalid {
-                path: path.to_path_buf(),
-                position: locate_field(&source, "format"),
-                field: "format".into(),
-                message: format!("{:?} is not {FORMAT:?}", file.format),
-            });
-        }
-        Ok(file)
+        // A file whose tag could not be read on its own does not parse whole either: the
+        // parse error names the place.
+        parse_ron(path, &source)
     }
 
     /// The path of `<name>.controller.ron` in `dir`.
