@@ -34,16 +34,8 @@ impl std::fmt::Display for Stale {
         match self {
             Self::Missing => write!(f, "no controller file"),
             Self::OutdatedFormat { found } => write!(f, "format {found:?} is not {FORMAT:?}"),
-            Self::Unreadable(e) => {
-                // The cause (an I/O error under a path) is part of what the user must fix.
-                write!(f, "unreadable: {e}")?;
-                let mut cause = std::error::Error::source(e);
-                while let Some(c) = cause {
-                    write!(f, ": {c}")?;
-                    cause = c.source();
-                }
-                Ok(())
-            }
+            // The cause (an I/O error under a path) is part of what the user must fix.
+            Self::Unreadable(e) => write!(f, "unreadable: {}", crate::error_chain(e)),
             Self::DesignChanged => write!(f, "the design changed"),
             Self::ToolchainChanged { found } => write!(
                 f,

@@ -109,3 +109,16 @@ pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> For
     let path = path.into();
     move |source| FormatError::Io { path, source }
 }
+
+/// An error and its causes as one line, `outer: cause: …`, for a message that must carry
+/// another error as text (the command line prints chains itself with `{:#}`).
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
+}

@@ -35,7 +35,7 @@ pub use certificate::{
 };
 pub use controller_file::{ControllerFile, ControllerKind, FORMAT, Toolchain};
 pub use design::{Design, DesignFile, PartitionedPlant, PlantSpec};
-pub use error::{FormatError, Position, ShapeMismatch};
+pub use error::{FormatError, Position, ShapeMismatch, error_chain};
 pub use matrix_rows::MatrixRows;
 pub use options::{HinfOptions, LpvOptions, Order, PsmOptions, Scaling, SdpSettings};
 pub use physical::{PhysicalError, PlantDescription};

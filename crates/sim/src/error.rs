@@ -139,16 +139,3 @@ pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Sim
     let path = path.into();
     move |source| SimError::Io { path, source }
 }
-
-/// An error and its causes as one line, `outer: cause: …`, for messages that carry another
-/// crate's error as text.
-pub(crate) fn chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut cause = e.source();
-    while let Some(c) = cause {
-        text.push_str(": ");
-        text.push_str(&c.to_string());
-        cause = c.source();
-    }
-    text
-}

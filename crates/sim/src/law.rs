@@ -48,7 +48,7 @@ fn mbpd_parts(
     settings: &LawSettings,
 ) -> Result<(PdGains, NominalModel), SimError> {
     let err = law_error(file);
-    let gains = PdGains::new(&mbpd.design.kp, &mbpd.design.kd).map_err(|e| err(crate::error::chain(&e)))?;
+    let gains = PdGains::new(&mbpd.design.kp, &mbpd.design.kd).map_err(|e| err(formats::error_chain(&e)))?;
     let reduced = ReducedModel::new(&plant::parameters(&mbpd.model)?)?;
     let coriolis = if mbpd.design.model_coriolis || settings.force_coriolis {
         CoriolisTerm::Included
@@ -56,7 +56,7 @@ fn mbpd_parts(
         CoriolisTerm::Omitted
     };
     let model =
-        NominalModel::new(reduced, settings.h_cm, coriolis).map_err(|e| err(crate::error::chain(&e)))?;
+        NominalModel::new(reduced, settings.h_cm, coriolis).map_err(|e| err(formats::error_chain(&e)))?;
     Ok((gains, model))
 }
 
@@ -74,13 +74,13 @@ pub fn build(file: &ControllerFile, settings: &LawSettings) -> Result<Box<dyn Co
                 .hinf
                 .controller
                 .to_state_space()
-                .map_err(|e| err(crate::error::chain(&e)))?;
+                .map_err(|e| err(formats::error_chain(&e)))?;
             let method = match settings.discretisation {
                 HinfDiscretisation::Tustin => Discretisation::Tustin,
                 HinfDiscretisation::Zoh => Discretisation::Zoh,
             };
             let law = MbPdHinfLaw::new(gains, model, &k, settings.period, method)
-                .map_err(|e| err(crate::error::chain(&e)))?;
+                .map_err(|e| err(formats::error_chain(&e)))?;
             Ok(Box::new(law))
         }
         ControllerKind::LpvHinf(l) => {
@@ -94,16 +94,16 @@ pub fn build(file: &ControllerFile, settings: &LawSettings) -> Result<Box<dyn Co
                 &psm.lower,
                 &psm.upper,
             )
-            .map_err(|e| err(crate::error::chain(&e)))?;
+            .map_err(|e| err(formats::error_chain(&e)))?;
             let vertices = l
                 .polytopic
                 .vertices
                 .iter()
                 .map(|v| v.controller.to_state_space())
                 .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| err(crate::error::chain(&e)))?;
+                .map_err(|e| err(formats::error_chain(&e)))?;
             let law = LpvHinfLaw::new(reduced, settings.h_cm, map, &vertices, settings.period)
-                .map_err(|e| err(crate::error::chain(&e)))?;
+                .map_err(|e| err(formats::error_chain(&e)))?;
             Ok(Box::new(law))
         }
         ControllerKind::Hinf(_) | ControllerKind::Polytopic(_) => Err(SimError::UnsupportedController {

@@ -320,27 +320,16 @@ mod tests {
         assert!(notes[1].to_string().contains("does not stabilise"));
     }
 
-    /// The message and its causes, as the command line prints them.
-    fn chain(e: &CompleibError) -> String {
-        let mut text = e.to_string();
-        let mut cause = std::error::Error::source(e);
-        while let Some(c) = cause {
-            text = format!("{text}: {c}");
-            cause = c.source();
-        }
-        text
-    }
-
     #[test]
     fn malformed_matrices_name_plant_matrix_and_shape() {
         let bad = TINY.replace(r#""B2": [[1.0]]"#, r#""B2": [[1.0, 2.0]]"#);
-        let e = chain(&parse(&bad).unwrap_err());
+        let e = formats::error_chain(&parse(&bad).unwrap_err());
         assert!(
             e.contains("T1") && e.contains("B2") && e.contains("1×2") && e.contains("1×1"),
             "{e}"
         );
         let inf = TINY.replace(r#""A": [[-1.0]]"#, r#""A": [[NaN]]"#);
-        let e = chain(&parse(&inf).unwrap_err());
+        let e = formats::error_chain(&parse(&inf).unwrap_err());
         assert!(
             e.contains("T1") && e.contains("matrix A") && e.contains("non-finite"),
             "{e}"
@@ -351,7 +340,7 @@ mod tests {
             Err(CompleibError::MissingReference { .. })
         ));
         let unknown = TINY.replace(r#""nx": 1"#, r#""nx": 1, "nz": 2"#);
-        let e = chain(&parse(&unknown).unwrap_err());
+        let e = formats::error_chain(&parse(&unknown).unwrap_err());
         assert!(e.contains("T1") && e.contains("nz"), "{e}");
     }
 

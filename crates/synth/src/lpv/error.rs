@@ -166,8 +166,8 @@ pub enum LpvError {
     /// Synthesis failed in the balanced coordinates and in the plant's own.
     #[error(
         "in balanced state coordinates: {}; in the plant's own coordinates: {}",
-        chain(balanced),
-        chain(unbalanced)
+        formats::error_chain(balanced),
+        formats::error_chain(unbalanced)
     )]
     BothCoordinates {
         /// The failure with balancing.
@@ -221,19 +221,6 @@ pub enum LpvError {
     },
 }
 
-/// An error followed by its sources, `error: source: …`, for a message that embeds errors
-/// which are not its `source`.
-fn chain(error: &LpvError) -> String {
-    let mut text = error.to_string();
-    let mut next = std::error::Error::source(error);
-    while let Some(cause) = next {
-        text.push_str(": ");
-        text.push_str(&cause.to_string());
-        next = cause.source();
-    }
-    text
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,7 +266,7 @@ mod tests {
             let source = e.source().expect("every listed variant has a source").to_string();
             let text = e.to_string();
             assert!(!text.contains(&source), "{text:?} repeats {source:?}");
-            let full = chain(e);
+            let full = formats::error_chain(e);
             assert_eq!(full.matches(&source).count(), 1, "{full:?}");
         }
     }
