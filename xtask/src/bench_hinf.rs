@@ -1,4 +1,4 @@
-//! `cargo xtask bench-hinf [--json] [--data PATH] [--only NAME,…]`: runs the H∞ synthesis on
+//! `cargo xtask bench-hinf [--json] [--data PATH] [--only NAME,…] [--gamma-backoff B]`: runs the H∞ synthesis on
 //! the COMPleib plants and judges every result against the plant's class (see
 //! `synth::compleib`).
 
@@ -24,6 +24,10 @@ pub struct Args {
     /// Run only these plants (comma-separated COMPleib names, e.g. `REA4,AC4`).
     #[arg(long, value_name = "NAME,…", value_delimiter = ',')]
     only: Vec<String>,
+    /// Relative back-off of the delivered γ above γ_opt (`hinf: (gamma_backoff: …)`, default
+    /// 0.01): a larger one trades γ for slower controller poles and lower gains.
+    #[arg(long, value_name = "B")]
+    gamma_backoff: Option<f64>,
 }
 
 /// Runs the selected plants, prints the table (or JSON) and the summary; fails when any
@@ -38,7 +42,11 @@ pub fn run(args: &Args) -> Result<()> {
     let plants = compleib::load(&args.data)
         .with_context(|| format!("loading the COMPleib benchmark from {}", args.data.display()))?;
     let plants = select(plants, &args.only)?;
-    let options = HinfOptions::default();
+    let mut options = HinfOptions::default();
+    if let Some(b) = args.gamma_backoff {
+        options.gamma_backoff = b;
+        synth::hinf::options::validate(&options).context("--gamma-backoff")?;
+    }
     let rows: Vec<BenchmarkRow> = plants.iter().map(|p| compleib::run(p, &options)).collect();
     let summary = Summary::of(&rows);
     let text = if args.json {
@@ -108,33 +116,74 @@ fn error_kind(e: &HinfError) -> &'static str {
     }
 }
 
+/// A γ with 7 significant digits (γ of singular plants spans 1e-8 … 1e4).
+fn opt_g(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_string(), |g| format!("{g:.6e}"))
+}
+
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or_else(|| "—".to_string(), |g| format!("{g:.digits$}"))
+}
+
+/// The reference column: γ_ref of a regular plant, the bound of a singular one.
+fn reference_cell(row: &BenchmarkRow) -> String {
+    match (row.class.gamma_ref(), row.class.singular_bound()) {
+        (Some(g), _) => format!("{g:.6}"),
+        (None, Some(b)) => format!("≤{:.6e}", b.gamma_max),
+        _ => "—".into(),
+    }
+}
+
+/// The method column: `Riccati`, `Regularized`, `Lmi` (or `—` without a controller).
+fn method_cell(row: &BenchmarkRow) -> &'static str {
+    row.outcome.as_ref().map_or("—", |d| d.method.method.name())
 }
 
 fn table(rows: &[BenchmarkRow], summary: &Summary) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<6} {:>3} {:>5} {:>4}  {:<14} {:>12} {:>12}  {:<12} {:>9}  {:>12} {:>13}  verdict",
-        "plant", "nx", "nmeas", "ncon", "class", "γ_opt", "γ", "certificate", "time ms", "γ_ref", "SB10AD γ"
+        "{:<6} {:>3} {:>5} {:>4}  {:<14} {:<11} {:>13} {:>13}  {:<12} {:>9}  {:>10} {:>10}  {:>14} {:>13}  verdict",
+        "plant",
+        "nx",
+        "nmeas",
+        "ncon",
+        "class",
+        "method",
+        "γ_opt",
+        "γ",
+        "certificate",
+        "time ms",
+        "max |λ_K|",
+        "peak |K|",
+        "γ_ref / bound",
+        "SB10AD γ"
     );
     for row in rows {
         let design = row.outcome.as_ref().ok();
         let flag = if row.sb10ad_notes.is_empty() { " " } else { "*" };
         let _ = writeln!(
             out,
-            "{:<6} {:>3} {:>5} {:>4}  {:<14} {:>12} {:>12}  {:<12} {:>9.2}  {:>12} {:>12}{flag}  {}",
+            "{:<6} {:>3} {:>5} {:>4}  {:<14} {:<11} {:>13} {:>13}  {:<12} {:>9.2}  {:>10} {:>10}  {:>14} {:>12}{flag}  {}",
             row.name,
             row.nx,
             row.nmeas,
             row.ncon,
             row.class.label(),
-            opt(design.map(|d| d.gamma_opt), 6),
-            opt(design.map(|d| d.gamma), 6),
+            method_cell(row),
+            opt_g(design.map(|d| d.gamma_opt)),
+            opt_g(design.map(|d| d.gamma)),
             certificate_cell(row),
             row.elapsed.as_secs_f64() * 1e3,
-            opt(row.class.gamma_ref(), 6),
+            design.map_or_else(
+                || "—".to_string(),
+                |d| format!("{:.2e}", d.certificate.conditioning.fastest_pole)
+            ),
+            design.map_or_else(
+                || "—".to_string(),
+                |d| format!("{:.2e}", d.certificate.conditioning.peak_gain)
+            ),
+            reference_cell(row),
             opt(row.gamma_sb10ad, 6),
             if row.verdict.passed() { "pass" } else { "FAIL" },
         );
@@ -171,6 +220,16 @@ fn row_json(row: &BenchmarkRow) -> Value {
         "norm_over_gamma": design.map(|d| d.certificate.norm_over_gamma),
         "closed_loop_abscissa": design.map(|d| d.certificate.closed_loop_abscissa),
         "closed_loop_hinf_norm": design.map(|d| d.certificate.closed_loop_hinf_norm),
+        "method": design.map(|d| d.method.method.name()),
+        "method_reason": design.map(|d| d.method.reason.clone()),
+        "gamma_opt_kind": design.map(|d| format!("{:?}", d.certificate.gamma_opt_kind)),
+        "gamma_lower": design.map(|d| d.certificate.gamma_lower),
+        "epsilon_z": design.and_then(|d| d.certificate.regularization.and_then(|r| r.epsilon_z)),
+        "epsilon_w": design.and_then(|d| d.certificate.regularization.and_then(|r| r.epsilon_w)),
+        "controller_fastest_pole": design.map(|d| d.certificate.conditioning.fastest_pole),
+        "controller_peak_gain": design.map(|d| d.certificate.conditioning.peak_gain),
+        "gamma_bound": row.class.singular_bound().map(|b| b.gamma_max),
+        "gamma_bound_basis": row.class.singular_bound().map(|b| b.basis.clone()),
         "refused": row.refused_assumption(),
         "error_kind": row.outcome.as_ref().err().map(error_kind),
         "error": row.outcome.as_ref().err().map(ToString::to_string),

@@ -186,7 +186,10 @@ fn print_summary(file: &ControllerFile) {
     if let Some(h) = file.controller.hinf() {
         {
             let c = &h.certificate;
-            println!("gamma        {:.9e}  (gamma_opt {:.9e})", h.gamma, h.gamma_opt);
+            println!("gamma        {:.9e}  (delivered: the level certified)", h.gamma);
+            for line in crate::hinf_text::gamma_opt_lines(c) {
+                println!("{line}");
+            }
             println!(
                 "controller   order {}, {} measurements → {} controls",
                 h.controller.a.nrows(),
@@ -207,14 +210,9 @@ fn print_summary(file: &ControllerFile) {
                 c.peak_frequency,
                 c.norm_over_gamma
             );
-            println!(
-                "riccati      X: residual {:.2e}, condition {:.2e}, basis {:.2e}, min eig {:.3e}",
-                c.x_residual, c.x_condition, c.x_basis_condition, c.x_min_eig
-            );
-            println!(
-                "             Y: residual {:.2e}, condition {:.2e}, basis {:.2e}, min eig {:.3e};  ρ(XY)/γ² {:.6}",
-                c.y_residual, c.y_condition, c.y_basis_condition, c.y_min_eig, c.rho_xy_over_gamma2
-            );
+            for line in crate::hinf_text::certificate_lines(c) {
+                println!("{line}");
+            }
         }
     }
 }

@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 mod bench_hinf;
 mod evaluate;
+mod hinf_text;
 mod inspect;
 mod model;
 mod simulate;

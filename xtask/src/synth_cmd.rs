@@ -79,31 +79,17 @@ fn print_mbpd(m: &MbPdController) {
 
 fn print_hinf(h: &HinfController) {
     let c = &h.certificate;
-    if c.gamma_opt_is_zero {
-        println!(
-            "gamma_opt    0 to working precision: the floor {:.4e} is feasible",
-            h.gamma_opt
-        );
-    } else {
-        println!("gamma_opt    {:.9e}", h.gamma_opt);
+    for line in crate::hinf_text::gamma_opt_lines(c) {
+        println!("{line}");
     }
-    println!(
-        "bracket      [{:.6e}, {:.6e}]  lower end: {}",
-        c.gamma_lower, h.gamma_opt, c.gamma_lower_reason
-    );
     if let Some(n) = h.h2_norm {
         println!("h2 bound     {n:.6e}  (closed-loop H∞ norm of the H2 controller)");
     }
     println!(
-        "gamma        {:.9e}  (delivered, {:+.2e} relative)",
+        "gamma        {:.9e}  (delivered: the level certified for this controller, {:+.2e} relative to gamma_opt)",
         h.gamma,
         h.gamma / h.gamma_opt - 1.0
     );
-    if c.route == synth::hinf::ControllerRoute::H2 {
-        println!(
-            "controller   the H2 controller: no central controller passed its certificate (see --trace)"
-        );
-    }
     println!("iterations   {}", h.iterations);
     println!(
         "certificate  closed-loop abscissa {:.4e}, ‖P⋆K‖∞ = {:.9e} ≤ γ (ratio {:.6}), bounded-real lemma at γ(1+1e-6) holds, order {}{}",
@@ -120,10 +106,9 @@ fn print_hinf(h: &HinfController) {
             String::new()
         }
     );
-    println!(
-        "riccati      X: residual {:.1e}, condition {:.1e};  Y: residual {:.1e}, condition {:.1e};  ρ(XY)/γ² = {:.4}",
-        c.x_residual, c.x_condition, c.y_residual, c.y_condition, c.rho_xy_over_gamma2
-    );
+    for line in crate::hinf_text::certificate_lines(c) {
+        println!("{line}");
+    }
 }
 
 fn print_polytopic(p: &PolytopicController) {

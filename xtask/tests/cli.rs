@@ -279,23 +279,29 @@ fn non_finite_numbers_are_rejected() {
     assert_contains(&f, &["finite"], "1e999");
 }
 
+/// The example with `hinf: (method: Riccati)`: the Riccati method alone, which refuses what
+/// its assumptions exclude (`Auto` solves those plants by another route, see `singular.rs`).
+fn riccati_only(text: &str) -> String {
+    replace_once(text, "\n)\n", "\n    hinf: (method: Riccati),\n)\n")
+}
+
 #[test]
 fn failed_assumptions_are_named() {
-    // A2: D12 = 0 (the control does not appear in z).
+    // A2: D12 = 0 (the control does not appear in z), with the way out named.
     let text = replace_once(
         EXAMPLE,
         "[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]",
         "[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]]",
     );
-    let f = synth_fails(&text, "a2.ron");
-    assert_contains(&f, &["A2", "D12"], "A2 (D12 = 0)");
+    let f = synth_fails(&riccati_only(&text), "a2.ron");
+    assert_contains(&f, &["A2", "D12", "method: Auto"], "A2 (D12 = 0)");
     // A2: D21 = 0 (no sensor noise).
     let text = replace_once(
         EXAMPLE,
         "[0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]",
         "[0.0, 0.0, 1.0], [0.0, 0.0, 0.0]]",
     );
-    let f = synth_fails(&text, "a2_d21.ron");
+    let f = synth_fails(&riccati_only(&text), "a2_d21.ron");
     assert_contains(&f, &["A2", "D21"], "A2 (D21 = 0)");
     // A1: an unstable mode at λ = 1 that y = x2 + w2 does not see (A diagonal).
     let text = replace_once(
@@ -304,6 +310,8 @@ fn failed_assumptions_are_named() {
         "a: [[1.0, 0.0], [0.0, -3.0]]",
     );
     let f = synth_fails(&text, "a1.ron");
+    assert_contains(&f, &["A1"], "A1 under Auto");
+    let f = synth_fails(&riccati_only(&text), "a1_riccati.ron");
     assert_contains(&f, &["A1"], "A1");
     assert!(
         f.stderr.contains("detectable") || f.stderr.contains("observ"),
@@ -317,7 +325,7 @@ fn failed_assumptions_are_named() {
         "a: [[0.0, 2.0], [-2.0, 0.0]]",
     );
     let text = replace_once(&text, "c: [[1.0, 0.0], [0.0, 0.0]", "c: [[0.0, 0.0], [0.0, 0.0]");
-    let f = synth_fails(&text, "a3.ron");
+    let f = synth_fails(&riccati_only(&text), "a3.ron");
     assert_contains(&f, &["A3"], "A3");
     assert!(
         f.stderr.contains("2.000e0") || f.stderr.contains("ω = 2"),
@@ -335,7 +343,7 @@ fn failed_assumptions_are_named() {
         "b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]",
         "b: [[0.0, 0.0, 1.0], [0.0, 0.0, 1.0]]",
     );
-    let f = synth_fails(&text, "a4.ron");
+    let f = synth_fails(&riccati_only(&text), "a4.ron");
     assert_contains(&f, &["A4"], "A4");
     assert!(
         f.stderr.contains("2.000e0") || f.stderr.contains("ω = 2"),

@@ -47,7 +47,7 @@ fn a_version_1_file_is_refused_with_a_resynthesise_message() {
         assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
         for needle in [
             "ffsms-controller/1",
-            "ffsms-controller/2",
+            formats::FORMAT,
             "re-synthesise",
             "mbpd.controller.v1.ron",
         ] {
@@ -99,7 +99,7 @@ fn evaluate_resynthesises_a_version_1_file_and_then_reuses_it() {
     };
     assert!(evaluate(), "the version-1 file is re-synthesised");
     let text = std::fs::read_to_string(&controller).unwrap();
-    assert!(text.contains("\"ffsms-controller/2\""), "{text}");
+    assert!(text.contains(&format!("\"{}\"", formats::FORMAT)), "{text}");
     assert!(!evaluate(), "an up-to-date file is reused");
     let inspect = run(&["inspect", controller.to_str().unwrap(), "--json"], dir.path());
     assert!(inspect.status.success(), "{}", stderr(&inspect));

@@ -4,60 +4,38 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::options::HinfMethod;
+
 /// How the delivered controller was built.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum ControllerRoute {
-    /// The central controller of the Riccati solutions at the delivered γ.
-    #[default]
+    /// The central controller of the Riccati solutions at the delivered γ (of the
+    /// ε-regularised plant for [`HinfMethod::Regularized`]).
     Central,
     /// The H2 (LQG) controller, delivered at its own closed-loop norm because no central
     /// controller passed its certificate.
     H2,
+    /// From the LMI solution R, S by the change of variables of Gahinet and Apkarian.
+    ChangeOfVariables,
 }
 
-/// What was verified about a delivered controller, with the numbers.
+/// What `gamma_opt` of a certificate is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum GammaOptKind {
+    /// The optimum, attained: the feasible end of a bracket narrowed to `gamma_rel_tol`.
+    Attained,
+    /// The infimum approached (a singular problem, whose optimum is usually not attained):
+    /// the best level certified on the way, with the bracket `[gamma_lower, gamma_opt]`.
+    Infimum,
+}
+
+/// The Riccati solutions a central controller was built from (at the delivered γ).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct HinfCertificate {
-    /// The γ the controller was designed for.
-    pub gamma: f64,
-    /// γ_opt from the bracket (its feasible end).
-    pub gamma_opt: f64,
-    /// The infeasible end of the bracket: no γ at or below it is achievable.
-    #[serde(default)]
-    pub gamma_lower: f64,
-    /// What proves [`Self::gamma_lower`].
-    #[serde(default)]
-    pub gamma_lower_reason: String,
-    /// γ_opt is 0 to working precision: the search stopped at the floor
-    /// (`synth::hinf::options::GAMMA_FLOOR_REL` times the plant's scale), which is feasible.
-    #[serde(default)]
-    pub gamma_opt_is_zero: bool,
-    /// How the controller was built.
-    #[serde(default)]
-    pub route: ControllerRoute,
-    /// `max Re λ` of the closed loop `P ⋆ K` (must be negative).
-    pub closed_loop_abscissa: f64,
-    /// Decoupled blocks the closed loop was checked in (its norm is the largest block's).
-    #[serde(default)]
-    pub closed_loop_blocks: usize,
-    /// `‖P ⋆ K‖∞` by the level-set method (an attained value).
-    pub closed_loop_hinf_norm: f64,
-    /// Upper bound of `‖P ⋆ K‖∞` from the same computation.
-    pub closed_loop_hinf_norm_upper: f64,
-    /// Frequency (rad/s) of the closed-loop peak (`inf` for the high-frequency limit).
-    pub peak_frequency: f64,
-    /// `closed_loop_hinf_norm / gamma` (must be at most `1 + 1e-6`).
-    pub norm_over_gamma: f64,
-    /// Relative residual of the bounded-real Riccati equation of `P ⋆ K` at `γ (1 + 1e-6)`,
-    /// whose stabilising solution proves `‖P ⋆ K‖∞ < γ (1 + 1e-6)` independently of the
-    /// level-set computation.
-    pub bounded_real_residual: f64,
-    /// Spectral abscissa of the bounded-real closed-loop matrix (negative).
-    pub bounded_real_abscissa: f64,
-    /// Relative residual of the X∞ Riccati equation at γ.
+pub struct RiccatiEvidence {
+    /// Relative residual of the X∞ Riccati equation.
     pub x_residual: f64,
-    /// Relative residual of the Y∞ Riccati equation at γ.
+    /// Relative residual of the Y∞ Riccati equation.
     pub y_residual: f64,
     /// Condition estimate of the X∞ Riccati equation.
     pub x_condition: f64,
@@ -73,6 +51,103 @@ pub struct HinfCertificate {
     pub y_min_eig: f64,
     /// `ρ(X∞Y∞)/γ²`.
     pub rho_xy_over_gamma2: f64,
+}
+
+/// How usable a controller is: the spread of its poles and its largest gain. Near the
+/// infimum of a singular problem controllers get very fast poles and very high gains;
+/// `hinf: (gamma_backoff: …)` trades γ for better values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerConditioning {
+    /// Smallest pole magnitude `min |λ(A_K)|` (rad/s; 0 for a static controller).
+    pub slowest_pole: f64,
+    /// Largest pole magnitude `max |λ(A_K)|` (rad/s; 0 for a static controller).
+    pub fastest_pole: f64,
+    /// Largest real part of the controller's poles (positive: an unstable controller).
+    pub pole_abscissa: f64,
+    /// `sup_ω σ̄(K(jω))`: the level-set H∞ norm for a stable controller; for an unstable
+    /// one the largest σ̄ over a logarithmic grid spanning its poles, and σ̄(D_K).
+    pub peak_gain: f64,
+}
+
+/// The ε of a regularised plant, relative to the size of the channels each regularises
+/// (`max(σ̄(C1), σ̄(D12))` for z, `max(σ̄(B1), σ̄(D21))` for w).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Regularization {
+    /// ε_z of the terms appended to the performance output (`None`: z not regularised).
+    pub epsilon_z: Option<f64>,
+    /// ε_w of the terms appended to the disturbance input (`None`: w not regularised).
+    pub epsilon_w: Option<f64>,
+}
+
+impl std::fmt::Display for Regularization {
+    /// `ε_z = 1e-3, ε_w = 1e-5` (`—` for a side not regularised).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let show = |e: Option<f64>| e.map_or_else(|| "—".to_string(), |e| format!("{e:.0e}"));
+        write!(
+            f,
+            "ε_z = {}, ε_w = {}",
+            show(self.epsilon_z),
+            show(self.epsilon_w)
+        )
+    }
+}
+
+/// What was verified about a delivered controller, with the numbers.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HinfCertificate {
+    /// The delivered γ: the level certified for this controller.
+    pub gamma: f64,
+    /// γ_opt: the optimum ([`GammaOptKind::Attained`]) or the infimum approached
+    /// ([`GammaOptKind::Infimum`]); see [`Self::gamma_opt_kind`].
+    pub gamma_opt: f64,
+    /// What [`Self::gamma_opt`] is.
+    pub gamma_opt_kind: GammaOptKind,
+    /// The lower end of the bracket: no γ at or below it is achievable.
+    pub gamma_lower: f64,
+    /// What proves [`Self::gamma_lower`].
+    pub gamma_lower_reason: String,
+    /// γ_opt is 0 to working precision: the search stopped at the floor
+    /// (`synth::hinf::options::GAMMA_FLOOR_REL` times the plant's scale), which is feasible.
+    pub gamma_opt_is_zero: bool,
+    /// The method that delivered the controller (never `Auto`).
+    pub method: HinfMethod,
+    /// Why that method (the automatic choice, or the design file's).
+    pub method_reason: String,
+    /// For [`HinfMethod::Regularized`]: the ε of the regularised plant the controller was
+    /// built for.
+    pub regularization: Option<Regularization>,
+    /// How the controller was built.
+    pub route: ControllerRoute,
+    /// The poles and the largest gain of the controller.
+    pub conditioning: ControllerConditioning,
+    /// `max Re λ` of the closed loop `P ⋆ K` (must be negative).
+    pub closed_loop_abscissa: f64,
+    /// Decoupled blocks the closed loop was checked in (its norm is the largest block's).
+    pub closed_loop_blocks: usize,
+    /// `‖P ⋆ K‖∞` by the level-set method (an attained value).
+    pub closed_loop_hinf_norm: f64,
+    /// Upper bound of `‖P ⋆ K‖∞` from the same computation.
+    pub closed_loop_hinf_norm_upper: f64,
+    /// Frequency (rad/s) of the closed-loop peak (`inf` for the high-frequency limit).
+    pub peak_frequency: f64,
+    /// `closed_loop_hinf_norm / gamma` (must be at most `1 + 1e-6`).
+    pub norm_over_gamma: f64,
+    /// Relative residual of the bounded-real Riccati equation of `P ⋆ K` at `γ (1 + 1e-6)`,
+    /// whose stabilising solution proves `‖P ⋆ K‖∞ < γ (1 + 1e-6)` independently of the
+    /// level-set computation.
+    pub bounded_real_residual: f64,
+    /// Spectral abscissa of the bounded-real closed-loop matrix (negative).
+    pub bounded_real_abscissa: f64,
+    /// The largest σ̄(P ⋆ K) over a dense logarithmic sweep spanning the closed-loop poles
+    /// and at their natural frequencies (at most `γ (1 + 1e-6)`): a third route, which
+    /// catches a broad peak that rounding hides from the level-set method at extreme pole
+    /// spreads.
+    pub swept_norm: f64,
+    /// The Riccati solutions the controller was built from (`None` for the LMI route).
+    pub riccati: Option<RiccatiEvidence>,
 }
 
 /// What was verified at one vertex.

@@ -16,8 +16,10 @@ use crate::ron_text::{parse_ron, write_ron_atomically};
 use crate::specs::MbPdDesign;
 
 /// Format tag of controller files. Version 2 holds the certificate records of
-/// [`crate::certificate`] and the [`Toolchain`] that wrote the file.
-pub const FORMAT: &str = "ffsms-controller/2";
+/// [`crate::certificate`] and the [`Toolchain`] that wrote the file; version 3 adds to the H∞
+/// certificate the method and its reason, ε, what γ_opt is, and the controller's
+/// conditioning, and moves the Riccati evidence into its own optional record.
+pub const FORMAT: &str = "ffsms-controller/3";
 
 /// The build of the toolchain that wrote a controller file: part of its cache key, so that
 /// a controller is synthesised again after an upgrade, and the same on every machine for

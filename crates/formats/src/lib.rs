@@ -30,14 +30,14 @@ pub mod specs;
 pub mod weights;
 
 pub use certificate::{
-    ControllerRoute, HinfCertificate, LmiMargin, PolytopicCertificate, SdpReport, SdpStatus, UndecidedCheck,
-    UndecidedPoint, VertexCertificate,
+    ControllerConditioning, ControllerRoute, GammaOptKind, HinfCertificate, LmiMargin, PolytopicCertificate,
+    Regularization, RiccatiEvidence, SdpReport, SdpStatus, UndecidedCheck, UndecidedPoint, VertexCertificate,
 };
 pub use controller_file::{ControllerFile, ControllerKind, FORMAT, Toolchain};
 pub use design::{Design, DesignFile, PartitionedPlant, PlantSpec};
 pub use error::{FormatError, Position, ShapeMismatch, error_chain};
 pub use matrix_rows::MatrixRows;
-pub use options::{HinfOptions, LpvOptions, Order, PsmOptions, Scaling, SdpSettings};
+pub use options::{HinfMethod, HinfOptions, LpvOptions, Order, PsmOptions, Scaling, SdpSettings};
 pub use physical::{PhysicalError, PlantDescription};
 pub use psm::PsmRecord;
 pub use specs::{ControlSpace, LpvHinfSpec, MbPdDesign, MbPdHinfSpec, MbPdSpec};

@@ -21,6 +21,41 @@ pub struct HinfOptions {
     pub max_raises: u32,
     /// Relative tolerance of the certificate's H∞ norm (default 1e-9).
     pub norm_rel_tol: f64,
+    /// Which synthesis method (default `Auto`: Riccati for a regular plant, the
+    /// ε-regularisation for a singular one, the LMIs where that does not deliver).
+    pub method: HinfMethod,
+}
+
+/// The H∞ synthesis method (`hinf: (method: …)`); every method certifies its controller on
+/// the user's plant as it is, unregularised.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum HinfMethod {
+    /// Chosen from the plant: [`Self::Riccati`] when D12 has full column rank, D21 full row
+    /// rank and A3, A4 hold; otherwise [`Self::Regularized`], and [`Self::Lmi`] when that does
+    /// not deliver. The choice and its reason are printed and recorded.
+    #[default]
+    Auto,
+    /// γ-iteration on the Riccati equations of Glover and Doyle (needs D12, D21 of full
+    /// rank and A3, A4).
+    Riccati,
+    /// The Gahinet–Apkarian LMIs solved as SDPs, the controller from the change of
+    /// variables: no rank condition, no condition on the imaginary axis.
+    Lmi,
+    /// ε-terms that make D12 and D21 of full rank (and A3, A4 hold), solved by Riccati, with
+    /// ε driven down while the certificate on the original plant holds.
+    Regularized,
+}
+
+impl HinfMethod {
+    /// The name as written in a design file.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Auto => "Auto",
+            Self::Riccati => "Riccati",
+            Self::Lmi => "Lmi",
+            Self::Regularized => "Regularized",
+        }
+    }
 }
 
 impl Default for HinfOptions {
@@ -31,6 +66,7 @@ impl Default for HinfOptions {
             gamma_backoff: 0.01,
             max_raises: 8,
             norm_rel_tol: 1e-9,
+            method: HinfMethod::Auto,
         }
     }
 }

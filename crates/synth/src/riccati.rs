@@ -90,6 +90,19 @@ pub enum CareFailure {
     /// The real Schur form of the Hamiltonian could not be computed or reordered.
     #[error("real Schur form of the Hamiltonian: {0}")]
     Schur(LtiError),
+    /// The computed spectrum of the Hamiltonian does not split n/n although no eigenvalue is
+    /// near the imaginary axis: rounding (a badly scaled Hamiltonian), not a verdict.
+    #[error(
+        "the computed spectrum of the Hamiltonian has {stable} eigenvalues in the open left half-plane, not {n}, though none is within {UNSPLIT_AXIS_REL:.0e} of the imaginary axis (nearest: |Re λ|/|λ| = {relative:.1e}): rounding in a badly scaled Hamiltonian"
+    )]
+    UnsplitSpectrum {
+        /// Eigenvalues computed in the open left half-plane.
+        stable: usize,
+        /// The order n (half the Hamiltonian's).
+        n: usize,
+        /// `|Re λ|/|λ|` of the eigenvalue nearest the axis.
+        relative: f64,
+    },
     /// The computed `X` does not make `A + R X` stable or leaves a large residual.
     #[error(
         "the computed solution is not stabilising (abscissa of A + RX = {abscissa:.3e}) or inaccurate (relative residual {residual:.1e}, stable-subspace basis condition {basis_condition:.1e})"
@@ -104,6 +117,12 @@ pub enum CareFailure {
         basis_condition: f64,
     },
 }
+
+/// Relative distance `|Re λ|/|λ|` of the eigenvalue nearest the imaginary axis at or above
+/// which a spectrum that does not split n/n is put down to rounding
+/// ([`CareFailure::UnsplitSpectrum`]) rather than to eigenvalues on the axis: an eigenvalue
+/// that rounding moves across the axis lies within about `ε ‖H‖ κ` of it, far below this.
+pub const UNSPLIT_AXIS_REL: f64 = 1e-3;
 
 /// Relative residual above which the solution is refused.
 const RESIDUAL_LIMIT: f64 = 1e-8;
@@ -200,8 +219,14 @@ struct Scaled<'a> {
 fn schur_subspace(ham: MatRef<'_, f64>, n: usize) -> Result<(Matrix, f64), CareFailure> {
     let mut schur = real_schur(ham).map_err(CareFailure::Schur)?;
     let spectrum = schur.eigenvalues();
-    if spectrum.iter().filter(|l| l.re < 0.0).count() != n {
-        return Err(nearest_to_axis(&spectrum, norm_fro(ham)));
+    let stable = spectrum.iter().filter(|l| l.re < 0.0).count();
+    if stable != n {
+        return Err(match nearest_to_axis(&spectrum, norm_fro(ham)) {
+            CareFailure::ImaginaryAxisEigenvalue { relative, .. } if relative >= UNSPLIT_AXIS_REL => {
+                CareFailure::UnsplitSpectrum { stable, n, relative }
+            }
+            on_axis => on_axis,
+        });
     }
     reorder(&mut schur, |l| l.re < 0.0).map_err(CareFailure::Schur)?;
     let u11 = schur.q.as_ref().submatrix(0, 0, n, n);

@@ -1,8 +1,12 @@
-//! The COMPleib benchmark (`data/compleib/compleib.json`, 67 plants): every regular plant is
-//! certified with γ_opt within 1e-4 of its reference, REA4 (an unreachable unstable mode) is
-//! refused naming the mode, every singular plant is refused naming the rank condition; and
-//! each certified controller is re-checked on the plant by a route independent of the
-//! certificate's level-set method: the closed-loop poles and a dense frequency sweep of σ̄.
+//! The COMPleib benchmark (`data/compleib/compleib.json`, 67 plants), all of them (12 s in
+//! release): every regular plant is certified by the Riccati route with γ_opt within 1e-4 of
+//! its reference; REA4 (an unreachable unstable mode) is refused naming the mode; at least 56
+//! of the 58 singular plants are certified by a singular route within their bounds (γ_opt at
+//! most 1e-3 above `gamma_singular_est`, or at most 1.05 times the smallest valid
+//! `gamma_regularized` and the `optimal` `gamma_lmi`), and none is refused for being
+//! singular. Each certified controller is re-checked on the plant by a route independent of
+//! the certificate's level-set method: the closed-loop poles and a dense frequency sweep of
+//! σ̄, at most γ (1 + 1e-6).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -10,7 +14,7 @@ use std::path::Path;
 use lti::interconnect::lft_lower;
 use lti::linalg::sigma_max_complex;
 use synth::compleib::{self, BenchmarkPlant, BenchmarkRow, PlantClass, Summary};
-use synth::hinf::{CERTIFICATE_SLACK, HinfDesign, HinfOptions};
+use synth::hinf::{CERTIFICATE_SLACK, HinfDesign, HinfError, HinfMethod, HinfOptions};
 
 /// Frequencies of the sweep (log-spaced), besides ω = 0 and the high-frequency limit.
 const SWEEP_POINTS: usize = 2000;
@@ -92,10 +96,33 @@ fn compleib_verdicts_and_independent_closed_loop_check() {
 
     let mut failures = String::new();
     for row in rows.iter().filter(|r| !r.verdict.passed()) {
-        writeln!(failures, "  {}", describe(row)).unwrap();
+        let singular_miss = matches!(row.class, PlantClass::Singular { .. }) && row.outcome.is_ok();
+        if !singular_miss {
+            writeln!(failures, "  {}", describe(row)).unwrap();
+        }
     }
+    assert!(
+        summary.singular.passed >= 56,
+        "only {} of 58 singular plants certified within their bounds ({summary})",
+        summary.singular.passed
+    );
     for (plant, row) in plants.iter().zip(&rows) {
-        let (PlantClass::Regular { .. }, Ok(design)) = (plant.class, &row.outcome) else {
+        match (&plant.class, &row.outcome) {
+            (PlantClass::Regular { .. }, Ok(d)) if d.method.method != HinfMethod::Riccati => writeln!(
+                failures,
+                "  {}: a regular plant solved by {:?} ({})",
+                plant.name, d.method.method, d.method.reason
+            )
+            .unwrap(),
+            (PlantClass::Singular { .. }, Ok(d)) if d.method.method == HinfMethod::Riccati => {
+                writeln!(failures, "  {}: a singular plant solved by Riccati", plant.name).unwrap()
+            }
+            (PlantClass::Singular { .. }, Err(e @ HinfError::Assumption { assumption: "A2", .. })) => {
+                writeln!(failures, "  {}: refused for being singular: {e}", plant.name).unwrap()
+            }
+            _ => {}
+        }
+        let Ok(design) = &row.outcome else {
             continue;
         };
         match swept_norm(plant, design) {
@@ -109,6 +136,14 @@ fn compleib_verdicts_and_independent_closed_loop_check() {
             )
             .unwrap(),
             Err(e) => writeln!(failures, "  {}: {e}", plant.name).unwrap(),
+        }
+        if design.gamma_opt > design.gamma {
+            writeln!(
+                failures,
+                "  {}: γ_opt {:.9e} above the delivered γ {:.9e}",
+                plant.name, design.gamma_opt, design.gamma
+            )
+            .unwrap();
         }
     }
     assert!(

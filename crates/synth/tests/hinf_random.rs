@@ -125,8 +125,10 @@ fn sweep(g: &StateSpace) -> f64 {
 /// Riccati equations allows in double precision when that is worse (κ · 1e-16, κ the larger
 /// condition estimate of either problem).
 fn invariance_tolerance(a: &synth::hinf::HinfCertificate, b: &synth::hinf::HinfCertificate) -> f64 {
-    let kappa = [a.x_condition, a.y_condition, b.x_condition, b.y_condition]
-        .into_iter()
+    let kappa = [a, b]
+        .iter()
+        .filter_map(|c| c.riccati.as_ref())
+        .flat_map(|r| [r.x_condition, r.y_condition])
         .fold(1.0f64, f64::max);
     1e-8f64.max(kappa * 1e-16)
 }

@@ -75,13 +75,13 @@ pub fn run(plant: &BenchmarkPlant, options: &HinfOptions) -> BenchmarkRow {
     let start = Instant::now();
     let outcome = synthesize(&plant.plant, plant.nmeas, plant.ncon, options);
     let elapsed = start.elapsed();
-    let verdict = judge(plant.class, &outcome);
+    let verdict = judge(&plant.class, &outcome);
     BenchmarkRow {
         name: plant.name.clone(),
         nx: plant.nx,
         nmeas: plant.nmeas,
         ncon: plant.ncon,
-        class: plant.class,
+        class: plant.class.clone(),
         outcome,
         elapsed,
         gamma_sb10ad: plant.gamma_sb10ad,
@@ -90,7 +90,7 @@ pub fn run(plant: &BenchmarkPlant, options: &HinfOptions) -> BenchmarkRow {
     }
 }
 
-fn judge(class: PlantClass, outcome: &Result<HinfDesign, HinfError>) -> Verdict {
+fn judge(class: &PlantClass, outcome: &Result<HinfDesign, HinfError>) -> Verdict {
     let fail = |reason: String| Verdict::Fail { reason };
     let refusal = |assumption: &str, needles: &[&[&str]], what: &str| match outcome {
         Ok(design) => fail(format!(
@@ -110,7 +110,7 @@ fn judge(class: PlantClass, outcome: &Result<HinfDesign, HinfError>) -> Verdict 
         Err(e) => fail(format!("expected a refusal with {assumption}, got: {e}")),
     };
     match class {
-        PlantClass::Regular { gamma_ref } => match outcome {
+        &PlantClass::Regular { gamma_ref } => match outcome {
             Ok(design) => {
                 let rel = design.gamma_opt / gamma_ref - 1.0;
                 if rel.abs() <= GAMMA_REL_TOL {
@@ -125,11 +125,18 @@ fn judge(class: PlantClass, outcome: &Result<HinfDesign, HinfError>) -> Verdict 
             Err(e) => fail(format!("not certified (γ_ref = {gamma_ref:.9e}): {e}")),
         },
         PlantClass::Uncontrollable => refusal("A1", &[&["not stabilisable", "λ ="]], "the mode"),
-        PlantClass::Singular => refusal(
-            "A2",
-            &[&["full column rank"], &["full row rank"]],
-            "the rank condition",
-        ),
+        PlantClass::Singular { bound } => match (outcome, bound) {
+            (Ok(design), Some(b)) if design.gamma_opt <= b.gamma_max => Verdict::Pass,
+            (Ok(design), Some(b)) => fail(format!(
+                "γ_opt = {:.9e} is above {:.9e} ({}; {:+.2e} relative)",
+                design.gamma_opt,
+                b.gamma_max,
+                b.basis,
+                design.gamma_opt / b.gamma_max - 1.0
+            )),
+            (Ok(_), None) => Verdict::Pass,
+            (Err(e), _) => fail(format!("not certified: {e}")),
+        },
     }
 }
 
@@ -151,7 +158,7 @@ pub struct Summary {
     pub uncontrollable: Tally,
     /// The names of the uncontrollable plants.
     pub uncontrollable_names: Vec<String>,
-    /// Singular plants refused with A2 naming the rank condition.
+    /// Singular plants certified within their bound.
     pub singular: Tally,
     /// The plants whose verdict failed.
     pub failed: Vec<String>,
@@ -177,7 +184,7 @@ impl Summary {
                     s.uncontrollable_names.push(row.name.clone());
                     &mut s.uncontrollable
                 }
-                PlantClass::Singular => &mut s.singular,
+                PlantClass::Singular { .. } => &mut s.singular,
             };
             tally.total += 1;
             if row.verdict.passed() {
@@ -197,8 +204,8 @@ impl Summary {
 }
 
 impl fmt::Display for Summary {
-    /// `regular 8/8 certified within 1e-4 · REA4 refused (A1) · singular 58/58 refused (A2) ·
-    /// total time 0.12 s` (classes without plants left out).
+    /// `regular 8/8 certified within 1e-4 · REA4 refused (A1) · singular 58/58 certified
+    /// within their bounds · total time 0.12 s` (classes without plants left out).
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut parts = Vec::new();
         if self.regular.total > 0 {
@@ -217,7 +224,7 @@ impl fmt::Display for Summary {
         }
         if self.singular.total > 0 {
             parts.push(format!(
-                "singular {}/{} refused (A2)",
+                "singular {}/{} certified within their bounds",
                 self.singular.passed, self.singular.total
             ));
         }

@@ -164,10 +164,26 @@ fn build(name: String, raw: RawEntry) -> Result<BenchmarkPlant, CompleibError> {
     let plant = assemble(&name, &raw)?;
     let real = |r: Option<Real>| r.map(|Real(v)| v);
     let gamma_ref = real(raw.gamma_ref);
+    let mut gamma_regularized = Vec::new();
+    for (key, gamma) in raw.gamma_regularized.clone().unwrap_or_default() {
+        match key.parse::<f64>() {
+            Ok(eps) if eps.is_finite() && eps > 0.0 => gamma_regularized.push((eps, real(gamma))),
+            _ => return Err(CompleibError::Epsilon { plant: name, key }),
+        }
+    }
+    gamma_regularized.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let gamma_lmi = real(raw.gamma_lmi);
+    let gamma_singular_est = real(raw.gamma_singular_est);
     let class = if !raw.flags.stabilizable {
         PlantClass::Uncontrollable
     } else if !raw.regular {
-        PlantClass::Singular
+        PlantClass::Singular {
+            bound: singular_bound(
+                gamma_singular_est,
+                &gamma_regularized,
+                gamma_lmi.filter(|_| raw.lmi_status.as_deref() == Some("optimal")),
+            ),
+        }
     } else {
         match gamma_ref {
             Some(g) if g.is_finite() && g > 0.0 => PlantClass::Regular { gamma_ref: g },
@@ -176,14 +192,6 @@ fn build(name: String, raw: RawEntry) -> Result<BenchmarkPlant, CompleibError> {
             }
         }
     };
-    let mut gamma_regularized = Vec::new();
-    for (key, gamma) in raw.gamma_regularized.unwrap_or_default() {
-        match key.parse::<f64>() {
-            Ok(eps) if eps.is_finite() && eps > 0.0 => gamma_regularized.push((eps, real(gamma))),
-            _ => return Err(CompleibError::Epsilon { plant: name, key }),
-        }
-    }
-    gamma_regularized.sort_by(|a, b| b.0.total_cmp(&a.0));
     Ok(BenchmarkPlant {
         name,
         nx: raw.nx,
@@ -196,11 +204,44 @@ fn build(name: String, raw: RawEntry) -> Result<BenchmarkPlant, CompleibError> {
         ref_basis: raw.ref_basis,
         gamma_sb10ad: real(raw.gamma_sb10ad),
         sb10ad_controller_norm: real(raw.sb10ad_controller_norm),
-        gamma_lmi: real(raw.gamma_lmi),
+        gamma_lmi,
         lmi_status: raw.lmi_status,
         gamma_regularized,
-        gamma_singular_est: real(raw.gamma_singular_est),
+        gamma_singular_est,
         plant,
+    })
+}
+
+/// The bound on γ_opt of a singular plant: `gamma_singular_est (1 + 1e-3)` where there is an
+/// estimate; otherwise 1.05 times the smallest valid `gamma_regularized` and, where the LMI
+/// solve was `optimal`, 1.05 times `gamma_lmi`, whichever is smaller; `None` when the data
+/// hold neither.
+fn singular_bound(
+    estimate: Option<f64>,
+    regularized: &[(f64, Option<f64>)],
+    lmi_optimal: Option<f64>,
+) -> Option<SingularBound> {
+    if let Some(est) = estimate.filter(|g| g.is_finite() && *g > 0.0) {
+        return Some(SingularBound {
+            gamma_max: est * (1.0 + SINGULAR_EST_REL_TOL),
+            basis: format!("gamma_singular_est {est:.6e} + {SINGULAR_EST_REL_TOL:.0e} relative"),
+        });
+    }
+    let smallest_regularized = regularized
+        .iter()
+        .filter_map(|&(_, g)| g.filter(|g| g.is_finite() && *g > 0.0))
+        .fold(f64::INFINITY, f64::min);
+    let candidates = [
+        (smallest_regularized, "the smallest gamma_regularized"),
+        (lmi_optimal.unwrap_or(f64::INFINITY), "gamma_lmi (optimal)"),
+    ];
+    let (value, what) = candidates
+        .into_iter()
+        .filter(|(g, _)| g.is_finite() && *g > 0.0)
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    Some(SingularBound {
+        gamma_max: value * SINGULAR_REFERENCE_FACTOR,
+        basis: format!("{SINGULAR_REFERENCE_FACTOR}× {what} {value:.6e}"),
     })
 }
 

@@ -32,6 +32,13 @@ use crate::hinf::{HinfDesign, HinfError, HinfOptions, synthesize};
 /// Largest relative distance `|γ_opt/γ_ref − 1|` for a regular plant to pass.
 pub const GAMMA_REL_TOL: f64 = 1e-4;
 
+/// Largest relative distance of a singular plant's γ_opt above `gamma_singular_est`.
+pub const SINGULAR_EST_REL_TOL: f64 = 1e-3;
+
+/// Largest factor of a singular plant's γ_opt (without an estimate) over the smallest valid
+/// `gamma_regularized` and the `optimal` `gamma_lmi`.
+pub const SINGULAR_REFERENCE_FACTOR: f64 = 1.05;
+
 /// SB10AD's γ is flagged as wrong when it lies below γ_ref by more than this, relatively.
 pub const SB10AD_GAMMA_REL_TOL: f64 = 1e-3;
 
@@ -65,7 +72,7 @@ pub struct Flags {
 }
 
 /// What a plant is expected to do under the Riccati synthesis.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum PlantClass {
     /// Full-rank D12, D21 and stabilisable: synthesis must certify γ_opt = γ_ref.
     Regular {
@@ -74,8 +81,21 @@ pub enum PlantClass {
     },
     /// (A, B2) not stabilisable: synthesis must refuse it with A1, naming the mode.
     Uncontrollable,
-    /// D12 or D21 rank deficient: synthesis must refuse it with A2 (for now).
-    Singular,
+    /// D12 or D21 rank deficient: synthesis must certify a controller, with γ_opt within
+    /// the bound where the data give one.
+    Singular {
+        /// The largest γ_opt that passes, and what it comes from.
+        bound: Option<SingularBound>,
+    },
+}
+
+/// The largest γ_opt a singular plant may have to pass, and what it comes from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SingularBound {
+    /// The largest γ_opt that passes.
+    pub gamma_max: f64,
+    /// What it comes from (`gamma_singular_est …`, `1.05× the smallest gamma_regularized …`).
+    pub basis: String,
 }
 
 impl PlantClass {
@@ -84,7 +104,15 @@ impl PlantClass {
         match self {
             Self::Regular { .. } => "regular",
             Self::Uncontrollable => "uncontrollable",
-            Self::Singular => "singular",
+            Self::Singular { .. } => "singular",
+        }
+    }
+
+    /// The bound on γ_opt of a singular plant.
+    pub fn singular_bound(&self) -> Option<&SingularBound> {
+        match self {
+            Self::Singular { bound } => bound.as_ref(),
+            _ => None,
         }
     }
 

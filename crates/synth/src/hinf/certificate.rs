@@ -3,7 +3,8 @@
 //! `‖P ⋆ K‖∞` by the level-set method of [`lti::hinf_norm()`] (an attained value, so a lower
 //! bound, at most `γ (1 + CERTIFICATE_SLACK)`), and the bounded-real lemma at
 //! `γ (1 + CERTIFICATE_SLACK)` ([`crate::riccati::bounded_real`]), whose stabilising solution
-//! proves the upper bound.
+//! proves the upper bound; and for a single plant's controller a dense frequency sweep of σ̄
+//! at most `γ (1 + CERTIFICATE_SLACK)` too.
 
 use lti::interconnect::lft_lower;
 use lti::{HinfNormOptions, StateSpace, hinf_norm};
@@ -11,7 +12,9 @@ use lti::{HinfNormOptions, StateSpace, hinf_norm};
 use super::options::CERTIFICATE_SLACK;
 use super::riccati_pair::RiccatiPair;
 
-pub use formats::{ControllerRoute, HinfCertificate};
+pub use formats::{
+    ControllerConditioning, ControllerRoute, GammaOptKind, HinfCertificate, HinfMethod, RiccatiEvidence,
+};
 
 /// What [`check_closed_loop`] verified.
 pub(crate) struct ClosedLoopCheck {
@@ -225,8 +228,35 @@ pub(crate) struct Bracketed {
     pub gamma_opt_is_zero: bool,
 }
 
-/// Certifies `controller` at `gamma` on the user's plant; `Err` says why it fails.
-/// `pair` holds the Riccati solutions the controller was built from (for the record).
+/// Where a controller comes from, for its certificate.
+pub(crate) struct Provenance<'a> {
+    /// The method that built it.
+    pub method: HinfMethod,
+    /// How it was built.
+    pub route: ControllerRoute,
+    /// The Riccati solutions it was built from (`None` for the LMI route).
+    pub pair: Option<&'a RiccatiPair>,
+    /// ε of the regularised plant.
+    pub regularization: Option<formats::Regularization>,
+    /// What γ_opt is.
+    pub gamma_opt_kind: GammaOptKind,
+}
+
+impl<'a> Provenance<'a> {
+    /// A controller of the Riccati route from `pair`, γ_opt attained.
+    pub fn riccati(route: ControllerRoute, pair: &'a RiccatiPair) -> Self {
+        Self {
+            method: HinfMethod::Riccati,
+            route,
+            pair: Some(pair),
+            regularization: None,
+            gamma_opt_kind: GammaOptKind::Attained,
+        }
+    }
+}
+
+/// Certifies `controller` at `gamma` on the user's plant; `Err` says why it fails. The
+/// method's reason is left empty for [`super::synthesize`] to fill.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn certify(
     plant: &StateSpace,
@@ -234,8 +264,7 @@ pub(crate) fn certify(
     ncon: usize,
     controller: &StateSpace,
     gamma: f64,
-    pair: &RiccatiPair,
-    route: ControllerRoute,
+    provenance: &Provenance<'_>,
     bracket: &Bracketed,
     norm_rel_tol: f64,
 ) -> Result<HinfCertificate, String> {
@@ -250,13 +279,25 @@ pub(crate) fn certify(
         brl,
         blocks,
     } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options).map_err(|e| e.to_string())?;
+    let swept = swept_peak(plant, nmeas, ncon, controller)?;
+    if !(swept <= gamma * (1.0 + CERTIFICATE_SLACK)) {
+        return Err(format!(
+            "a frequency sweep finds σ̄(P ⋆ K) = {swept:.6e} above γ = {gamma:.6e} (the level-set norm {:.6e} missed that peak: rounding at this pole spread)",
+            norm.value
+        ));
+    }
     Ok(HinfCertificate {
         gamma,
         gamma_opt: bracket.gamma_opt,
+        gamma_opt_kind: provenance.gamma_opt_kind,
         gamma_lower: bracket.gamma_lower,
         gamma_lower_reason: bracket.gamma_lower_reason.clone(),
         gamma_opt_is_zero: bracket.gamma_opt_is_zero,
-        route,
+        method: provenance.method,
+        method_reason: String::new(),
+        regularization: provenance.regularization,
+        route: provenance.route,
+        conditioning: super::conditioning::conditioning(controller),
         closed_loop_abscissa: abscissa,
         closed_loop_blocks: blocks,
         closed_loop_hinf_norm: norm.value,
@@ -265,14 +306,143 @@ pub(crate) fn certify(
         norm_over_gamma: ratio,
         bounded_real_residual: brl.residual,
         bounded_real_abscissa: brl.closed_loop_abscissa,
-        x_residual: pair.x.residual,
-        y_residual: pair.y.residual,
-        x_condition: pair.x.condition,
-        y_condition: pair.y.condition,
-        x_basis_condition: pair.x.basis_condition,
-        y_basis_condition: pair.y.basis_condition,
-        x_min_eig: pair.x_min_eig,
-        y_min_eig: pair.y_min_eig,
-        rho_xy_over_gamma2: pair.rho_xy / (gamma * gamma),
+        swept_norm: swept,
+        riccati: provenance.pair.map(|pair| RiccatiEvidence {
+            x_residual: pair.x.residual,
+            y_residual: pair.y.residual,
+            x_condition: pair.x.condition,
+            y_condition: pair.y.condition,
+            x_basis_condition: pair.x.basis_condition,
+            y_basis_condition: pair.y.basis_condition,
+            x_min_eig: pair.x_min_eig,
+            y_min_eig: pair.y_min_eig,
+            rho_xy_over_gamma2: pair.rho_xy / (gamma * gamma),
+        }),
     })
+}
+
+/// Sweep points per decade of the closed-loop pole magnitudes (two decades beyond them on
+/// each side), at most [`SWEEP_MAX_POINTS`]; every local maximum is then refined.
+const SWEEP_PER_DECADE: f64 = 20.0;
+
+/// Most points of the certificate's sweep.
+const SWEEP_MAX_POINTS: usize = 4000;
+
+/// The largest σ̄ of `P ⋆ K` over ω = 0, the natural frequencies `|λ|` and `|Im λ|` of its
+/// poles, and a logarithmic grid from 1e-2 of the slowest to 1e2 of the fastest, each local
+/// maximum of the grid refined by golden-section search: a third
+/// route beside the level-set method and the bounded-real lemma, which at extreme pole
+/// spreads (the high-gain controllers of singular problems) can both miss a broad
+/// low-frequency peak that rounding hides in the Hamiltonian.
+fn swept_peak(plant: &StateSpace, nmeas: usize, ncon: usize, controller: &StateSpace) -> Result<f64, String> {
+    let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
+    let poles = closed.poles().map_err(|e| format!("closed-loop poles: {e}"))?;
+    let magnitudes: Vec<f64> = poles.iter().map(|l| l.norm()).filter(|m| *m > 0.0).collect();
+    let slowest = magnitudes.iter().copied().fold(f64::INFINITY, f64::min);
+    let fastest = magnitudes.iter().copied().fold(0.0, f64::max);
+    let (lo, hi) = if fastest > 0.0 {
+        (slowest * 1e-2, fastest * 1e2)
+    } else {
+        (1e-2, 1e2)
+    };
+    let decades = (hi / lo).log10();
+    let points = ((decades * SWEEP_PER_DECADE).ceil() as usize).clamp(2, SWEEP_MAX_POINTS);
+    let sigma = |w: f64| {
+        closed
+            .sigma_max(w)
+            .map_err(|e| format!("σ̄(P ⋆ K) at ω = {w:e}: {e}"))
+    };
+    let (l0, l1) = (lo.ln(), hi.ln());
+    let grid: Vec<f64> = (0..points)
+        .map(|k| (l0 + (l1 - l0) * k as f64 / (points - 1) as f64).exp())
+        .collect();
+    let values = grid.iter().map(|&w| sigma(w)).collect::<Result<Vec<_>, _>>()?;
+    let mut peak = sigma(0.0)?;
+    for l in &poles {
+        peak = peak.max(sigma(l.norm())?).max(sigma(l.im.abs())?);
+    }
+    peak = values.iter().copied().fold(peak, f64::max);
+    // Each local maximum of the grid refined by golden-section search between its neighbours.
+    for k in 1..points - 1 {
+        if values[k] >= values[k - 1] && values[k] >= values[k + 1] {
+            peak = peak.max(golden_maximum(&sigma, grid[k - 1].ln(), grid[k + 1].ln())?);
+        }
+    }
+    Ok(peak)
+}
+
+/// Golden-section steps of the sweep's refinement (the bracket shrinks by 0.618 each).
+const GOLDEN_STEPS: usize = 40;
+
+/// The largest value of `f(e^t)` found by golden-section search for t in `[a, b]`.
+fn golden_maximum(f: &dyn Fn(f64) -> Result<f64, String>, mut a: f64, mut b: f64) -> Result<f64, String> {
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let mut c = b - ratio * (b - a);
+    let mut d = a + ratio * (b - a);
+    let (mut fc, mut fd) = (f(c.exp())?, f(d.exp())?);
+    let mut best = fc.max(fd);
+    for _ in 0..GOLDEN_STEPS {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - ratio * (b - a);
+            fc = f(c.exp())?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + ratio * (b - a);
+            fd = f(d.exp())?;
+        }
+        best = best.max(fc).max(fd);
+    }
+    Ok(best)
+}
+
+/// Relative margin above the closed-loop norm at which [`tighten`] re-certifies.
+const TIGHT_MARGIN: f64 = 1e-4;
+
+/// The certified level made tight, for the routes whose γ_opt is an infimum: when the
+/// closed-loop norm on the user's plant is well below the γ the controller was built for
+/// (the regularisation's ε-terms, or the LMIs' slack, cost more than the plant needs), the
+/// same controller certified at `norm (1 + 1e-4)`, with γ_opt lowered to that level if it
+/// is lower (the best certified level); otherwise, or if that certificate fails, the one
+/// given.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn tighten(
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    controller: &StateSpace,
+    certificate: HinfCertificate,
+    provenance: &Provenance<'_>,
+    bracket: &Bracketed,
+    options: &super::HinfOptions,
+) -> HinfCertificate {
+    let level = certificate
+        .closed_loop_hinf_norm_upper
+        .max(certificate.closed_loop_hinf_norm)
+        .max(certificate.swept_norm)
+        * (1.0 + TIGHT_MARGIN);
+    if !(level < certificate.gamma && level > bracket.gamma_lower) {
+        return certificate;
+    }
+    let tight = Bracketed {
+        gamma_opt: bracket.gamma_opt.min(level),
+        gamma_lower: bracket.gamma_lower,
+        gamma_lower_reason: bracket.gamma_lower_reason.clone(),
+        gamma_opt_is_zero: bracket.gamma_opt_is_zero,
+    };
+    certify(
+        plant,
+        nmeas,
+        ncon,
+        controller,
+        level,
+        provenance,
+        &tight,
+        options.norm_rel_tol,
+    )
+    .unwrap_or(certificate)
 }

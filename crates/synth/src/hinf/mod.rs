@@ -27,11 +27,15 @@ mod assumptions;
 pub mod bracket;
 pub(crate) mod central;
 pub mod certificate;
+pub mod conditioning;
 mod error;
 pub mod h2;
+mod lmi_route;
 pub(crate) mod normalize;
 pub mod options;
+mod regularize;
 pub mod riccati_pair;
+pub mod route;
 pub mod scaling;
 mod search;
 pub use search::plant_scale;
@@ -42,9 +46,9 @@ use lti::{HinfNormOptions, StateSpace, hinf_norm};
 
 use bracket::{Bracket, LowerReason, Next, Outcome};
 pub use certificate::ClosedLoopFailure;
-use certificate::{Bracketed, certify};
+use certificate::{Bracketed, Provenance, certify, tighten};
 pub(crate) use certificate::{ClosedLoopCheck, NormCheck, check_closed_loop, check_norm};
-pub use certificate::{ControllerRoute, HinfCertificate};
+pub use certificate::{ControllerRoute, GammaOptKind, HinfCertificate, HinfMethod};
 pub use error::HinfError;
 use normalize::Normalized;
 use options::{BOUND_INSET, validate};
@@ -87,15 +91,21 @@ pub struct GammaStep {
 pub struct HinfDesign {
     /// The controller `u = K y` in the user's signals.
     pub controller: StateSpace,
-    /// The delivered γ.
+    /// The delivered γ: the level certified for [`Self::controller`].
     pub gamma: f64,
-    /// γ_opt to `gamma_rel_tol`.
+    /// γ_opt to `gamma_rel_tol` or, for a singular problem, the infimum approached (see
+    /// [`HinfCertificate::gamma_opt_kind`]).
     pub gamma_opt: f64,
+    /// The method that delivered the controller (never `Auto`) and why it was used.
+    pub method: route::MethodChoice,
     /// The closed-loop H∞ norm of the H2 controller (an upper bound of γ_opt), when the H2
     /// problem could be solved.
     pub h2_norm: Option<f64>,
-    /// Every γ tested, in order (search, then delivery).
+    /// Every γ tested, in order (search, then delivery; for the regularisation, the index of
+    /// the ε in [`GammaStep::block`]).
     pub steps: Vec<GammaStep>,
+    /// For the regularisation: `(ε, γ_opt(ε))` along the descent in ε, largest ε first.
+    pub epsilon_path: Vec<(formats::Regularization, f64)>,
     /// The certificate.
     pub certificate: HinfCertificate,
 }
@@ -118,12 +128,11 @@ const FALLBACK_START: f64 = 10.0;
 /// Synthesises a certified H∞ controller for `P` with `nmeas` measurements and `ncon`
 /// controls (the last ones), like `hinfsyn(P, nmeas, ncon)`.
 ///
-/// A plant that is exactly the direct sum of decoupled generalized plants
-/// ([`lti::blocks::plant_blocks`], found from the zero pattern, e.g. two identical joints
-/// with diagonal weights) is solved block by block, identical blocks once: γ_opt is the
-/// largest of the blocks' and the controller is block diagonal. The certificate is computed
-/// on the whole plant all the same. Where the block route does not deliver, the whole plant
-/// is solved.
+/// The method is `options.method`; `Auto` chooses it from the plant ([`route::choose`]):
+/// the Riccati γ-iteration for a regular plant, the ε-regularisation ([`regularize`]) for a
+/// singular one (D12 or D21 rank deficient, or A3/A4 failing), and the LMIs
+/// ([`lmi_route`]) when that does not deliver. Every route certifies its controller on `P`
+/// itself. A plant that fails A1 is refused by every route, naming the mode.
 pub fn synthesize(
     plant: &StateSpace,
     nmeas: usize,
@@ -131,6 +140,56 @@ pub fn synthesize(
     options: &HinfOptions,
 ) -> Result<HinfDesign, HinfError> {
     validate(options)?;
+    let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
+        detail: e.to_string(),
+    })?;
+    assumptions::check_a1(&scaling::balance_states(&partition).plant)?;
+    let choice = route::choose(&partition, options.method);
+    let run = |method: HinfMethod| match method {
+        HinfMethod::Lmi => lmi_route::synthesize(plant, nmeas, ncon, options),
+        HinfMethod::Regularized => regularize::synthesize(plant, nmeas, ncon, options),
+        HinfMethod::Riccati | HinfMethod::Auto => synthesize_riccati(plant, nmeas, ncon, options),
+    };
+    let mut reason = choice.reason;
+    let mut method = choice.method;
+    let mut outcome = run(method);
+    if options.method == HinfMethod::Auto {
+        while let Err(e) = &outcome
+            && let Some(next) = route::fallback(method, e)
+        {
+            reason = format!(
+                "{reason}; {} did not deliver ({e}), so {}",
+                method.name(),
+                next.name()
+            );
+            method = next;
+            outcome = run(method);
+        }
+    }
+    outcome.map(|mut design| {
+        design.certificate.method_reason = reason.clone();
+        design.method = route::MethodChoice {
+            method: design.certificate.method,
+            reason,
+        };
+        design
+    })
+}
+
+/// The H∞ synthesis by γ-iteration on the Riccati equations (the regular case).
+///
+/// A plant that is exactly the direct sum of decoupled generalized plants
+/// ([`lti::blocks::plant_blocks`], found from the zero pattern, e.g. two identical joints
+/// with diagonal weights) is solved block by block, identical blocks once: γ_opt is the
+/// largest of the blocks' and the controller is block diagonal. The certificate is computed
+/// on the whole plant all the same. Where the block route does not deliver, the whole plant
+/// is solved.
+fn synthesize_riccati(
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    options: &HinfOptions,
+) -> Result<HinfDesign, HinfError> {
     if let Some(blocks) = lti::blocks::plant_blocks(plant, nmeas, ncon)
         && let Some(design) = synthesize_blocks(plant, nmeas, ncon, &blocks, options)?
     {
@@ -167,11 +226,26 @@ impl<'a> Prepared<'a> {
     /// Prepares `plant`, in balanced state coordinates or (`balance = false`) in the user's.
     /// A1 is always tested on the balanced plant, where the Hautus tests are best scaled.
     fn new(plant: &'a StateSpace, nmeas: usize, ncon: usize, balance: bool) -> Result<Self, HinfError> {
+        Self::with_a1(plant, nmeas, ncon, balance, true)
+    }
+
+    /// [`Self::new`], with `check_a1 = false` for a plant whose A, B2, C2 are those of a
+    /// plant that passed A1 already (the regularised plants: the Hautus tests at a
+    /// near-integrator depend on the balancing, which the ε-terms change).
+    fn with_a1(
+        plant: &'a StateSpace,
+        nmeas: usize,
+        ncon: usize,
+        balance: bool,
+        check_a1: bool,
+    ) -> Result<Self, HinfError> {
         let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
             detail: e.to_string(),
         })?;
         let balanced = scaling::balance_states(&partition);
-        assumptions::check_a1(&balanced.plant)?;
+        if check_a1 {
+            assumptions::check_a1(&balanced.plant)?;
+        }
         let coordinates = if balance { &balanced.plant } else { &partition };
         let normalized = normalize::normalize(coordinates)?;
         assumptions::check_a3_a4(&normalized.plant)?;
@@ -274,8 +348,7 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
                     ncon,
                     &k,
                     gamma,
-                    &pair,
-                    ControllerRoute::Central,
+                    &Provenance::riccati(ControllerRoute::Central, &pair),
                     bracketed,
                     options.norm_rel_tol,
                 )
@@ -287,8 +360,10 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
                         controller,
                         gamma,
                         gamma_opt,
+                        method: route::MethodChoice::of(HinfMethod::Riccati),
                         h2_norm,
                         steps,
+                        epsilon_path: Vec::new(),
                         certificate,
                     });
                 }
@@ -322,8 +397,7 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
             ncon,
             &k,
             gamma,
-            &h.pair,
-            ControllerRoute::H2,
+            &Provenance::riccati(ControllerRoute::H2, &h.pair),
             &fallback,
             options.norm_rel_tol,
         ) {
@@ -332,8 +406,10 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
                     controller: k,
                     gamma,
                     gamma_opt: fallback.gamma_opt,
+                    method: route::MethodChoice::of(HinfMethod::Riccati),
                     h2_norm,
                     steps,
+                    epsilon_path: Vec::new(),
                     certificate,
                 });
             }
@@ -444,8 +520,7 @@ fn synthesize_blocks(
             ncon,
             &controller,
             gamma,
-            &controllers[worst].1,
-            ControllerRoute::Central,
+            &Provenance::riccati(ControllerRoute::Central, &controllers[worst].1),
             &bracketed,
             options.norm_rel_tol,
         ) {
@@ -454,8 +529,10 @@ fn synthesize_blocks(
                     controller,
                     gamma,
                     gamma_opt,
+                    method: route::MethodChoice::of(HinfMethod::Riccati),
                     h2_norm,
                     steps,
+                    epsilon_path: Vec::new(),
                     certificate,
                 }));
             }

@@ -21,7 +21,7 @@ pub struct Normalized {
 }
 
 /// Smallest admissible ratio `σ_min/σ_max` of `D12` and `D21` (`√eps`, as `SB10FD`).
-const RANK_TOL: f64 = 1.5e-8;
+pub(crate) const RANK_TOL: f64 = 1.5e-8;
 
 /// Normalises `D12` and `D21`; fails with assumption A2 when either is rank deficient.
 pub fn normalize(p: &Partition) -> Result<Normalized, HinfError> {
@@ -93,9 +93,10 @@ fn exact_selector(m: MatRef<'_, f64>, zeros: usize) -> Matrix {
     })
 }
 
-type Svd = (Matrix, Vec<f64>, Matrix);
+pub(crate) type Svd = (Matrix, Vec<f64>, Matrix);
 
-fn svd(m: MatRef<'_, f64>, name: &'static str) -> Result<Svd, HinfError> {
+/// The SVD `(U, σ, V)` of `m`.
+pub(crate) fn svd(m: MatRef<'_, f64>, name: &'static str) -> Result<Svd, HinfError> {
     let s = m.svd().map_err(|_| HinfError::Numerical {
         what: format!("SVD of {name} did not converge"),
     })?;
@@ -104,14 +105,15 @@ fn svd(m: MatRef<'_, f64>, name: &'static str) -> Result<Svd, HinfError> {
     Ok((s.U().to_owned(), sv, s.V().to_owned()))
 }
 
-fn check_rank(s: &[f64], name: &'static str, kind: &str) -> Result<(), HinfError> {
+/// Fails with A2 unless `σ_min > RANK_TOL σ_max` for the singular values `s` of `name`.
+pub(crate) fn check_rank(s: &[f64], name: &'static str, kind: &str) -> Result<(), HinfError> {
     let max = s.first().copied().unwrap_or(0.0);
     let min = s.last().copied().unwrap_or(0.0);
     if !(min > RANK_TOL * max) || max == 0.0 {
         return Err(HinfError::Assumption {
             assumption: "A2",
             detail: format!(
-                "{name} does not have full {kind} rank: singular values {}, smallest/largest = {:.1e} below {RANK_TOL:.1e}; add a control penalty or sensor noise channel",
+                "{name} does not have full {kind} rank: singular values {}, smallest/largest = {:.1e} below {RANK_TOL:.1e}: the Riccati method needs it; use hinf: (method: Auto), which solves singular problems, or add a control penalty or sensor noise channel",
                 s.iter()
                     .map(|v| format!("{v:.3e}"))
                     .collect::<Vec<_>>()

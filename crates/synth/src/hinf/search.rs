@@ -4,15 +4,24 @@
 use super::*;
 
 /// The plant's scale, which sets the floor below which γ_opt counts as 0: the larger of the
-/// H2 controller's closed-loop norm (an achievable level) and `σ̄(P11(jω))` at the
-/// magnitude `ω` of `A`'s fastest eigenvalue (at least `σ̄(D11)`: what the disturbance does
-/// to the performance output without control, at a frequency that slow poles and
-/// near-integrators do not inflate). The H2 norm alone is no scale when it is itself
+/// H2 controller's closed-loop norm (an achievable level) and `σ̄(P11(s))` at
+/// `s = 2 ω e^{jπ/4}`, with `ω` the magnitude of `A`'s fastest eigenvalue (at least
+/// `σ̄(D11)`: what the disturbance does to the performance output without control, at a
+/// point at least ω away from every pole, so that neither slow poles and near-integrators
+/// nor an undamped fastest mode inflate it). The H2 norm alone is no scale when it is itself
 /// rounding, as for a plant whose `w → z` the controller cancels exactly.
 pub fn plant_scale(p: &Partition, h2_norm: Option<f64>) -> Option<f64> {
     let p11 = StateSpace::new(p.a.clone(), p.b1.clone(), p.c1.clone(), p.d11.clone()).ok()?;
     let fastest = p11.poles().ok()?.iter().map(|l| l.norm()).fold(0.0, f64::max);
-    let open_loop = p11.sigma_max(fastest).unwrap_or(0.0);
+    let point = faer::c64::new(
+        fastest * std::f64::consts::SQRT_2,
+        fastest * std::f64::consts::SQRT_2,
+    );
+    let open_loop = p11
+        .transfer_at(point)
+        .ok()
+        .and_then(|g| lti::linalg::sigma_max_complex(g.as_ref()).ok())
+        .unwrap_or(0.0);
     let d11 = lti::linalg::sigma_max(p.d11.as_ref()).unwrap_or(0.0);
     let scale = h2_norm.unwrap_or(0.0).max(open_loop).max(d11);
     (scale.is_finite() && scale > 0.0).then_some(scale)

@@ -15,10 +15,10 @@ const BOUND_LMIS: usize = 2;
 const MARGIN_CAP: f64 = 1.0;
 
 /// Smallest centring margin (scaled problem) that counts as strict feasibility.
-pub(super) const MARGIN_FLOOR: f64 = 1e-9;
+pub(crate) const MARGIN_FLOOR: f64 = 1e-9;
 
 /// R, S at the centre of the feasible set at one level, and the margin t.
-pub(super) struct Centred {
+pub(crate) struct Centred {
     /// R in the plant's coordinates.
     pub r: Mat<f64>,
     /// S in the plant's coordinates.
@@ -34,7 +34,7 @@ pub(super) struct Centred {
 /// Maximises the margin t with which every LMI, posed in `coordinates`, holds at a fixed
 /// scaled γ (t ≤ 1; R̃, S̃ bounded): the point furthest inside the feasible set, and a
 /// feasibility test (t > 0). R and S are returned in the plant's coordinates.
-pub(super) fn centre(
+pub(crate) fn centre(
     scaled_parts: &[Partition],
     gamma_scaled: f64,
     coordinates: &Coordinates,

@@ -6,7 +6,6 @@ use lti::interconnect::Partition;
 
 use super::centre::{Centred, MARGIN_FLOOR, centre};
 use super::lmi::{self, Coordinates, Gamma, Variables};
-use super::scaling::Scaling;
 use super::{LpvError, LpvOptions, Progress};
 use crate::sdp::{Problem, SdpReport, SdpStatus, Solution};
 
@@ -19,19 +18,26 @@ const CONFIRM_ATTEMPTS: u32 = 20;
 const LOWER_HALVINGS: usize = 20;
 
 /// γ_lmi and the γ problem it came from.
-pub(super) struct GammaLmi {
+pub(crate) struct GammaLmi {
     /// γ_lmi in scaled units (the user's γ_lmi is this times γ₀).
     pub gamma_scaled: f64,
+    /// The level below it that the centring tests called infeasible, when the narrowing
+    /// found one from the LMIs alone (scaled units; `None` when it started from the vertex
+    /// bound or the confirmed level was already there).
+    pub infeasible_scaled: Option<f64>,
     /// Number of LMIs of the γ problem, 2^(l+1) + 1 (without the bounds on R and S).
     pub lmi_count: usize,
     /// The γ problem as solved.
     pub report: SdpReport,
 }
 
-/// Step 2 of the module documentation of [`super`] on the scaled vertex plants `parts`.
-pub(super) fn gamma_lmi(
+/// Step 2 of the module documentation of [`super`] on the scaled vertex plants `parts`,
+/// whose performance channels are scaled by `gamma_scale` (γ₀); `gamma_vertex_max` is the
+/// largest vertex Riccati γ_opt in the user's units, a lower bound (0: none).
+pub(crate) fn gamma_lmi(
     parts: &[Partition],
-    scaling: &Scaling,
+    gamma_scale: f64,
+    gamma_vertex_max: f64,
     options: &LpvOptions,
     progress: Progress<'_>,
 ) -> Result<GammaLmi, LpvError> {
@@ -42,28 +48,29 @@ pub(super) fn gamma_lmi(
         solved,
     } = minimise(parts, options)?;
     if !solved.report.status.is_solved() {
-        return Err(infeasible(&solved.report, scaling));
+        return Err(infeasible(&solved.report, gamma_scale, gamma_vertex_max));
     }
     // The vertex bound in scaled units (1 unless lpv.gamma_scale sets another γ₀): no level
     // below it is feasible, so confirmation starts no lower than just above it.
-    let vertex_bound = (options.vertex_lower_bound && scaling.gamma_vertex_max > 0.0)
-        .then(|| scaling.gamma_vertex_max / scaling.gamma_scale);
+    let vertex_bound =
+        (options.vertex_lower_bound && gamma_vertex_max > 0.0).then(|| gamma_vertex_max / gamma_scale);
     let minimised = solved.scalar(gamma);
-    let (confirmed_level, confirmed) = confirm(parts, minimised, vertex_bound, scaling.gamma_scale, options)?;
+    let (confirmed_level, confirmed) = confirm(parts, minimised, vertex_bound, gamma_scale, options)?;
     // Narrowing from the vertex bound, or from a level the LMI tests call infeasible.
     progress("narrowing γ by centring tests");
-    let mut narrowing = Narrowing::new(parts, confirmed, scaling.gamma_scale, options);
+    let mut narrowing = Narrowing::new(parts, confirmed, gamma_scale, options);
     let (lower, upper) = match vertex_bound {
         Some(lower) => (lower, confirmed_level),
         None => narrowing.lower_end(confirmed_level)?,
     };
-    let gamma_scaled = if upper > lower {
+    let (infeasible, gamma_scaled) = if upper > lower {
         narrowing.bisect(lower, upper)?
     } else {
-        confirmed_level
+        (lower, confirmed_level)
     };
     Ok(GammaLmi {
         gamma_scaled,
+        infeasible_scaled: vertex_bound.is_none().then_some(infeasible),
         lmi_count,
         report: solved.report,
     })
@@ -113,12 +120,12 @@ fn minimise(parts: &[Partition], options: &LpvOptions) -> Result<Minimised, LpvE
 }
 
 /// The error of a γ problem the solver did not solve, with what to try.
-fn infeasible(report: &SdpReport, scaling: &Scaling) -> LpvError {
+fn infeasible(report: &SdpReport, gamma_scale: f64, gamma_vertex_max: f64) -> LpvError {
     LpvError::Infeasible {
         status: report.status,
         iterations: report.iterations,
-        gamma_scale: scaling.gamma_scale,
-        bound_note: if scaling.gamma_vertex_max > 0.0 {
+        gamma_scale,
+        bound_note: if gamma_vertex_max > 0.0 {
             ""
         } else {
             "; no vertex gave a Riccati γ_opt, so γ₀ is not a bound"
@@ -244,7 +251,8 @@ impl<'a> Narrowing<'a> {
 
     /// Narrows [lower, upper] (scaled γ, upper feasible) by bisection until
     /// upper/lower − 1 ≤ rel_tol: the γ minimisation alone stops early on near-singular R, S.
-    fn bisect(&mut self, lower: f64, upper: f64) -> Result<f64, LpvError> {
+    /// Returns the narrowed (lower, upper).
+    fn bisect(&mut self, lower: f64, upper: f64) -> Result<(f64, f64), LpvError> {
         let (mut lo, mut hi) = (lower, upper);
         while hi / lo - 1.0 > self.options.gamma_rel_tol {
             let mid = 0.5 * (lo + hi);
@@ -254,6 +262,6 @@ impl<'a> Narrowing<'a> {
                 lo = mid;
             }
         }
-        Ok(hi)
+        Ok((lo, hi))
     }
 }

@@ -37,10 +37,10 @@
 //!    times); nothing uncertified is returned.
 
 mod balance;
-mod centre;
+pub(crate) mod centre;
 mod certificate;
 mod error;
-mod gamma;
+pub(crate) mod gamma;
 pub mod interior;
 pub mod lmi;
 mod options;
@@ -129,7 +129,13 @@ fn synthesize_in_coordinates(
     options: &LpvOptions,
     progress: Progress<'_>,
 ) -> Result<PolytopicDesign, LpvError> {
-    let gamma_lmi = gamma::gamma_lmi(parts, scaling, options, progress)?;
+    let gamma_lmi = gamma::gamma_lmi(
+        parts,
+        scaling.gamma_scale,
+        scaling.gamma_vertex_max,
+        options,
+        progress,
+    )?;
     let gamma_lmi_user = gamma_lmi.gamma_scaled * scaling.gamma_scale;
     let mut raise = 0;
     loop {
