@@ -1,40 +1,14 @@
 //! The command line end to end: every error class of a design file gives a clear message on
 //! stderr, a non-zero exit without a panic, and leaves no controller file (nor a temporary one)
 //! in the output directory; the issue's example design goes through `synth` and `inspect`.
-//!
-//! The binary is the one cargo builds for this package's integration tests
-//! (`CARGO_BIN_EXE_xtask`), run directly, without cargo's overhead or its lock per call.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
 use serde_json::Value;
 
-/// The example design of the issue, verbatim.
-const EXAMPLE: &str = r#"(
-    name: "example",
-    plant: StateSpace(
-        a: [[-1.0, 2.0], [0.0, -3.0]],
-        b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]],
-        c: [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]],
-        d: [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
-        nmeas: 1,
-        ncon: 1,
-    ),
-)
-"#;
+mod common;
 
-fn xtask() -> &'static Path {
-    Path::new(env!("CARGO_BIN_EXE_xtask"))
-}
-
-fn run(args: &[&str], cwd: &Path) -> Output {
-    Command::new(xtask())
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("running xtask")
-}
+use common::{EXAMPLE, replace_once, run};
 
 struct Failure {
     stderr: String,
@@ -112,11 +86,6 @@ fn position_of(text: &str, needle: &str) -> (usize, usize) {
         }
     }
     panic!("{needle:?} not in the text");
-}
-
-fn replace_once(text: &str, from: &str, to: &str) -> String {
-    assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
-    text.replacen(from, to, 1)
 }
 
 #[test]

@@ -4,35 +4,9 @@
 //! controller file records; `method:` in the design overrides the choice, and a misspelt
 //! method is an error that names it.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-/// The issue's example design (regular: D12 = [0; 1], D21 = [0 1]).
-const EXAMPLE: &str = r#"(
-    name: "example",
-    plant: StateSpace(
-        a: [[-1.0, 2.0], [0.0, -3.0]],
-        b: [[1.0, 0.0, 1.0], [0.0, 1.0, 1.0]],
-        c: [[1.0, 0.0], [0.0, 0.0], [0.0, 1.0]],
-        d: [[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]],
-        nmeas: 1,
-        ncon: 1,
-    ),
-)
-"#;
-
-fn replace_once(text: &str, from: &str, to: &str) -> String {
-    assert_eq!(text.matches(from).count(), 1, "{from:?} must occur once");
-    text.replacen(from, to, 1)
-}
-
-fn run(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .current_dir(cwd)
-        .args(args)
-        .output()
-        .expect("running xtask")
-}
+use common::{EXAMPLE, replace_once, run};
 
 /// Synthesises `text` into a fresh directory; returns stdout and the controller file.
 fn synth(text: &str) -> (String, String) {

@@ -32,7 +32,8 @@ pub struct HinfOptions {
 pub enum HinfMethod {
     /// Chosen from the plant: [`Self::Riccati`] when D12 has full column rank, D21 full row
     /// rank and A3, A4 hold; otherwise [`Self::Regularized`], and [`Self::Lmi`] when that does
-    /// not deliver. The choice and its reason are printed and recorded.
+    /// not deliver and the plant has at most 12 states. The choice and its reason are printed
+    /// and recorded.
     #[default]
     Auto,
     /// γ-iteration on the Riccati equations of Glover and Doyle (needs D12, D21 of full

@@ -35,9 +35,7 @@ pub(super) fn synthesize(
     ncon: usize,
     options: &HinfOptions,
 ) -> Result<HinfDesign, HinfError> {
-    let p = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
-        detail: e.to_string(),
-    })?;
+    let p = partition(plant, nmeas, ncon)?;
     let lpv_options = LpvOptions {
         gamma_rel_tol: options.gamma_rel_tol.max(LMI_REL_TOL_MIN),
         vertex_lower_bound: false,
@@ -64,7 +62,8 @@ pub(super) fn synthesize(
         gamma_opt,
         gamma_lower: lower_scaled * gamma_scale,
         gamma_lower_reason: if lower_scaled > 0.0 {
-            "the LMIs have no strictly feasible point there (centring test)".into()
+            "the SDP finds no strictly feasible point of the LMIs there (a numerical verdict, not a proof)"
+                .into()
         } else {
             LowerReason::Zero.to_string()
         },
@@ -177,15 +176,10 @@ fn controller(
         .map_err(|e| format!("closing K around D22: {e}"))
 }
 
-/// An LMI failure as an H∞ error.
+/// An LMI failure as an H∞ error: numerical, since A1 holds (so some γ is achievable) and the
+/// SDP did not find it.
 fn lmi_error(e: &LpvError) -> HinfError {
-    match e {
-        LpvError::Infeasible { .. } => HinfError::Infeasible {
-            gamma_max: f64::INFINITY,
-            reason: format!("the LMIs: {e}"),
-        },
-        _ => HinfError::Numerical {
-            what: format!("the LMI route: {e}"),
-        },
+    HinfError::Numerical {
+        what: format!("the LMI route: {e}"),
     }
 }

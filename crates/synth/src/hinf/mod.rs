@@ -131,7 +131,8 @@ const FALLBACK_START: f64 = 10.0;
 /// The method is `options.method`; `Auto` chooses it from the plant ([`route::choose`]):
 /// the Riccati γ-iteration for a regular plant, the ε-regularisation ([`regularize`]) for a
 /// singular one (D12 or D21 rank deficient, or A3/A4 failing), and the LMIs
-/// ([`lmi_route`]) when that does not deliver. Every route certifies its controller on `P`
+/// ([`lmi_route`]) when that does not deliver (up to [`route::LMI_FALLBACK_MAX_STATES`]
+/// states). Every route certifies its controller on `P`
 /// itself. A plant that fails A1 is refused by every route, naming the mode.
 pub fn synthesize(
     plant: &StateSpace,
@@ -140,9 +141,7 @@ pub fn synthesize(
     options: &HinfOptions,
 ) -> Result<HinfDesign, HinfError> {
     validate(options)?;
-    let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
-        detail: e.to_string(),
-    })?;
+    let partition = partition(plant, nmeas, ncon)?;
     assumptions::check_a1(&scaling::balance_states(&partition).plant)?;
     let choice = route::choose(&partition, options.method);
     let run = |method: HinfMethod| match method {
@@ -155,7 +154,7 @@ pub fn synthesize(
     let mut outcome = run(method);
     if options.method == HinfMethod::Auto {
         while let Err(e) = &outcome
-            && let Some(next) = route::fallback(method, e)
+            && let Some(next) = route::fallback(method, e, plant.nstates())
         {
             reason = format!(
                 "{reason}; {} did not deliver ({e}), so {}",
@@ -173,6 +172,13 @@ pub fn synthesize(
             reason,
         };
         design
+    })
+}
+
+/// `P` split as `hinfsyn(P, nmeas, ncon)` does.
+fn partition(plant: &StateSpace, nmeas: usize, ncon: usize) -> Result<Partition, HinfError> {
+    Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
+        detail: e.to_string(),
     })
 }
 
@@ -239,9 +245,7 @@ impl<'a> Prepared<'a> {
         balance: bool,
         check_a1: bool,
     ) -> Result<Self, HinfError> {
-        let partition = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
-            detail: e.to_string(),
-        })?;
+        let partition = partition(plant, nmeas, ncon)?;
         let balanced = scaling::balance_states(&partition);
         if check_a1 {
             assumptions::check_a1(&balanced.plant)?;

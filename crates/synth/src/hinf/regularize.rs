@@ -3,24 +3,30 @@
 //! γ-iteration solves it, and ε is driven down while the certificate on the original plant
 //! holds.
 //!
-//! **The regularised plant.** On the performance side (D12 deficient, or A3 failing) the
-//! outputs `ε s_z x` and `ε s_z u` are appended to z; on the disturbance side (D21
-//! deficient, or A4 failing) the inputs `ε s_w` on every state and on every measurement are
-//! appended to w (`s_z = max(σ̄(C1), σ̄(D12))`, `s_w = max(σ̄(B1), σ̄(D21))`, so that ε is
-//! relative). The regularised D12 has full column rank, D21 full row rank, and the identity
-//! blocks make A3 and A4 hold. Its closed loop contains the original one: for every
-//! controller `‖P ⋆ K‖∞ ≤ ‖P_ε ⋆ K‖∞`, so every level feasible for `P_ε` is achievable
-//! on `P`, and γ_opt(ε) falls towards the original infimum as ε → 0.
+//! **The regularised plant.** The outputs `ε_z s_z u` (where D12 is rank deficient) and
+//! `ε_z s_z x` (where A3 fails) are appended to z; the inputs `ε_w s_w` on every measurement
+//! (where D21 is rank deficient) and on every state (where A4 fails) are appended to w
+//! (`s_z = max(σ̄(C1), σ̄(D12))`, `s_w = max(σ̄(B1), σ̄(D21))`, so that ε is relative). The
+//! regularised D12 has full column rank, D21 full row rank, and the identity blocks make A3
+//! and A4 hold. Its closed loop contains the original one: for every controller
+//! `‖P ⋆ K‖∞ ≤ ‖P_ε ⋆ K‖∞`, so every level feasible for `P_ε` is achievable on `P`, and
+//! γ_opt(ε) falls towards the original infimum as ε → 0.
 //!
-//! **The infimum.** γ_opt(ε) is computed for ε = 1e-2, 1e-3, … until it stops falling (by
-//! less than 10 · `gamma_rel_tol` relative), reaches the floor, or the Riccati equations
-//! can no longer be solved; the smallest value is γ_opt, the infimum approached.
+//! **The infimum.** A descent on the grid `ε_z, ε_w ∈ {1e-2, …, 1e-10}` from (1e-2, 1e-2):
+//! at each step one side ten times smaller, both, or one a hundred and the other ten times
+//! (how fast each side must shrink differs between plants: on COMPleib's PAS ε_z must fall
+//! much faster than ε_w), whichever gives the lowest γ_opt(ε); until γ_opt(ε) falls by less
+//! than 10 · `gamma_rel_tol` relative, reaches the floor, or the Riccati equations can no
+//! longer be solved. The smallest γ_opt(ε) found is γ_opt, the infimum approached.
 //!
 //! **Delivery.** At `γ = γ_opt (1 + gamma_backoff)` (doubled back-off after failures, as in
-//! the regular route), the central controller of the *largest* ε whose γ_opt(ε) is below γ,
-//! certified on the original plant; if that fails, the next smaller ε. A larger back-off
-//! therefore allows a larger ε: slower controller poles and lower gains, the trade-off of
-//! MATLAB's `gamTry`.
+//! the regular route), the central controller of the *largest* ε on the descent whose
+//! γ_opt(ε) is below γ, certified on the original plant; if that fails, the next. A larger
+//! back-off therefore allows a larger ε and a controller further above its own plant's
+//! optimum: slower controller poles and lower gains, the trade-off of MATLAB's `gamTry`.
+//! Where γ_opt(ε) keeps falling with ε (an infimum of 0), each ε is then tried at its own
+//! γ_opt(ε). A certified controller whose closed-loop norm is well below γ is certified
+//! again at that norm ([`certificate::tighten`]).
 
 use std::cell::OnceCell;
 
@@ -116,9 +122,7 @@ pub(super) fn synthesize(
     ncon: usize,
     options: &HinfOptions,
 ) -> Result<HinfDesign, HinfError> {
-    let p = Partition::of(plant, nmeas, ncon).map_err(|e| HinfError::Partition {
-        detail: e.to_string(),
-    })?;
+    let p = partition(plant, nmeas, ncon)?;
     let sides = sides_needed(&p, nmeas, ncon)?;
     let grid = Grid::new(&p, sides);
     let mut descent = Descent {

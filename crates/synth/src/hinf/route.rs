@@ -53,10 +53,17 @@ pub fn choose(p: &Partition, requested: HinfMethod) -> MethodChoice {
     }
 }
 
-/// What `Auto` tries after `method` failed with `error`, if anything: the regularisation
-/// after Riccati when A3 or A4 fails (the ε-terms on the states restore them), the LMIs after
-/// the regularisation. A1 and input errors end the search: no method works around them.
-pub fn fallback(method: HinfMethod, error: &HinfError) -> Option<HinfMethod> {
+/// Most states for which `Auto` falls back on the LMIs: their SDPs grow like n⁴ and take
+/// minutes beyond this (16 states: over ten minutes on a 2-core machine); `method: Lmi` in
+/// the design file uses them at any size.
+pub const LMI_FALLBACK_MAX_STATES: usize = 12;
+
+/// What `Auto` tries after `method` failed with `error` on a plant of `nstates` states, if
+/// anything: the regularisation after Riccati when A3 or A4 fails (the ε-terms on the
+/// states restore them), the LMIs after the regularisation (up to
+/// [`LMI_FALLBACK_MAX_STATES`] states). A1 and input errors end the search: no method works
+/// around them.
+pub fn fallback(method: HinfMethod, error: &HinfError, nstates: usize) -> Option<HinfMethod> {
     if matches!(
         error,
         HinfError::Partition { .. } | HinfError::BadOption { .. } | HinfError::BadRange { .. }
@@ -76,7 +83,7 @@ pub fn fallback(method: HinfMethod, error: &HinfError) -> Option<HinfMethod> {
         {
             Some(HinfMethod::Regularized)
         }
-        HinfMethod::Regularized => Some(HinfMethod::Lmi),
+        HinfMethod::Regularized if nstates <= LMI_FALLBACK_MAX_STATES => Some(HinfMethod::Lmi),
         _ => None,
     }
 }
