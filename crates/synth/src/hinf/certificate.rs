@@ -255,6 +255,17 @@ impl<'a> Provenance<'a> {
     }
 }
 
+/// Why a controller was not certified, and whether that proves it misses γ.
+pub(crate) struct Rejection {
+    /// Why.
+    pub reason: String,
+    /// The closed loop is unstable or attains a σ̄ above γ (1 + slack): a proven violation,
+    /// not a computation that could not be completed.
+    pub proven: bool,
+    /// The σ̄ attained above γ, when that is the violation.
+    pub attained: Option<f64>,
+}
+
 /// Certifies `controller` at `gamma` on the user's plant; `Err` says why it fails. The
 /// method's reason is left empty for [`super::synthesize`] to fill.
 #[allow(clippy::too_many_arguments)]
@@ -268,6 +279,31 @@ pub(crate) fn certify(
     bracket: &Bracketed,
     norm_rel_tol: f64,
 ) -> Result<HinfCertificate, String> {
+    judge(
+        plant,
+        nmeas,
+        ncon,
+        controller,
+        gamma,
+        provenance,
+        bracket,
+        norm_rel_tol,
+    )
+    .map_err(|r| r.reason)
+}
+
+/// [`certify`], saying whether a failure proves a violation.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn judge(
+    plant: &StateSpace,
+    nmeas: usize,
+    ncon: usize,
+    controller: &StateSpace,
+    gamma: f64,
+    provenance: &Provenance<'_>,
+    bracket: &Bracketed,
+    norm_rel_tol: f64,
+) -> Result<HinfCertificate, Rejection> {
     let norm_options = HinfNormOptions {
         rel_tol: norm_rel_tol,
         ..Default::default()
@@ -278,13 +314,28 @@ pub(crate) fn certify(
         ratio,
         brl,
         blocks,
-    } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options).map_err(|e| e.to_string())?;
-    let swept = swept_peak(plant, nmeas, ncon, controller)?;
+    } = check_closed_loop(plant, nmeas, ncon, controller, gamma, norm_options).map_err(|e| Rejection {
+        reason: e.to_string(),
+        proven: e.is_proven_violation(),
+        attained: match e {
+            ClosedLoopFailure::NormAboveGamma { norm, .. } => Some(norm),
+            _ => None,
+        },
+    })?;
+    let swept = swept_peak(plant, nmeas, ncon, controller).map_err(|reason| Rejection {
+        reason,
+        proven: false,
+        attained: None,
+    })?;
     if !(swept <= gamma * (1.0 + CERTIFICATE_SLACK)) {
-        return Err(format!(
-            "a frequency sweep finds σ̄(P ⋆ K) = {swept:.6e} above γ = {gamma:.6e} (the level-set norm {:.6e} missed that peak: rounding at this pole spread)",
-            norm.value
-        ));
+        return Err(Rejection {
+            reason: format!(
+                "a frequency sweep finds σ̄(P ⋆ K) = {swept:.6e} above γ = {gamma:.6e} (the level-set norm {:.6e} missed that peak: rounding at this pole spread)",
+                norm.value
+            ),
+            proven: true,
+            attained: Some(swept),
+        });
     }
     Ok(HinfCertificate {
         gamma,

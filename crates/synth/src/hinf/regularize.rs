@@ -17,7 +17,12 @@
 //! (how fast each side must shrink differs between plants: on COMPleib's PAS ε_z must fall
 //! much faster than ε_w), whichever gives the lowest γ_opt(ε); until γ_opt(ε) falls by less
 //! than 10 · `gamma_rel_tol` relative, reaches the floor, or the Riccati equations can no
-//! longer be solved. The smallest γ_opt(ε) found is γ_opt, the infimum approached.
+//! longer be solved. γ_opt, the infimum approached, is the lowest claim γ_opt(ε) that a
+//! controller confirms ([`Target::confirm`]): the central controllers at γ_opt(ε) (1 + δ),
+//! δ = 1e-4, 1e-3, 1e-2, are certified on the original plant; a claim that one of them
+//! refutes (unstable, or well above the claim: the Riccati solutions behind it were inaccurate) is
+//! dropped for the next; one whose certificates merely cannot be completed stands. Where
+//! every claim tried is refuted, γ_opt is the delivered controller's level.
 //!
 //! **Delivery.** At `γ = γ_opt (1 + gamma_backoff)` (doubled back-off after failures, as in
 //! the regular route), the central controller of the *largest* ε on the descent whose
@@ -35,6 +40,7 @@ use lti::StateSpace;
 use lti::interconnect::Partition;
 
 use super::*;
+use certificate::{Rejection, judge};
 use formats::Regularization;
 
 /// The ε tried on each side, relative to the size of the channels they regularise (where
@@ -192,12 +198,25 @@ pub(super) fn synthesize(
         });
     };
     let (gamma_lower, gamma_lower_reason) = d11_bound(&p);
-    let bracketed = Bracketed {
+    let bracket_at = |gamma_opt: f64, at_floor: bool| Bracketed {
         gamma_opt,
         gamma_lower,
-        gamma_lower_reason,
+        gamma_lower_reason: gamma_lower_reason.clone(),
         gamma_opt_is_zero: at_floor,
     };
+    // γ_opt is the best level a controller is certified at, not only what a regularised
+    // plant's Riccati test claims: the claims are confirmed, lowest first.
+    let claimed = bracket_at(gamma_opt, at_floor);
+    let confirmed = Target {
+        plant,
+        nmeas,
+        ncon,
+        bracketed: &claimed,
+        options,
+    }
+    .confirm(&levels, &mut steps);
+    let gamma_opt = confirmed.unwrap_or(gamma_opt);
+    let bracketed = bracket_at(gamma_opt, at_floor && confirmed.is_some());
     let epsilon_path: Vec<(Regularization, f64)> = path
         .iter()
         .map(|&k| (levels[k].epsilon, levels[k].gamma_opt))
@@ -209,8 +228,12 @@ pub(super) fn synthesize(
         bracketed: &bracketed,
         options,
     };
-    let design =
-        |(controller, certificate): (StateSpace, HinfCertificate), steps: Vec<GammaStep>| HinfDesign {
+    let design = |(controller, mut certificate): (StateSpace, HinfCertificate), steps: Vec<GammaStep>| {
+        if confirmed.is_none() {
+            // No claim was confirmed: the delivered controller's level is the best certified.
+            certificate.gamma_opt = certificate.gamma;
+        }
+        HinfDesign {
             controller,
             gamma: certificate.gamma,
             gamma_opt: certificate.gamma_opt,
@@ -219,7 +242,8 @@ pub(super) fn synthesize(
             steps,
             epsilon_path: epsilon_path.clone(),
             certificate,
-        };
+        }
+    };
     // Every level solved, in the order of the descent (largest ε first), then the rest.
     let mut order = path.clone();
     order.extend((0..levels.len()).filter(|k| !path.contains(k)));
@@ -303,7 +327,71 @@ struct Target<'a> {
     options: &'a HinfOptions,
 }
 
+/// Levels (lowest γ_opt(ε) first) whose claim [`Target::confirm`] tries to certify.
+const CONFIRM_LEVELS: usize = 8;
+
+/// Whether a controller built at `claim (1 + delta)` that failed its certificate with `r`
+/// refutes the claim: it is unstable, or attains a σ̄ above `claim (1 + 2 delta)`. Just
+/// above the claim (within twice the margin) the miss is the central controller's own
+/// rounding near its optimum, not evidence against the claim.
+fn refutes(r: &Rejection, claim: f64, delta: f64) -> bool {
+    match r.attained {
+        Some(norm) => norm > claim * (1.0 + 2.0 * delta),
+        None => r.proven,
+    }
+}
+
+/// Relative margins above a claimed γ_opt(ε) at which its central controller is certified.
+const CONFIRM_MARGINS: [f64; 3] = [1e-4, 1e-3, 1e-2];
+
 impl Target<'_> {
+    /// γ_opt from the claims γ_opt(ε) of the [`CONFIRM_LEVELS`] lowest levels, lowest
+    /// first, each tested by its central controllers at γ_opt(ε) (1 + δ), δ in
+    /// [`CONFIRM_MARGINS`], certified on the user's plant. A claim is refuted when one of them
+    /// is unstable or misses the claim by more than twice its margin ([`refutes`]: the
+    /// Riccati solutions behind the claim were inaccurate); then
+    /// the next controller certified above it gives a level. A claim nothing refutes stands,
+    /// confirmed by a controller certified just above it or, when the certificates only could
+    /// not be completed (the bounded-real equation of a high-gain closed loop, say), on the
+    /// regularised plant's Riccati test alone. γ_opt is the lowest level so found (the claims
+    /// are tried until the next one is above it); `None` when every claim tried is refuted
+    /// and no controller certified.
+    fn confirm(&self, levels: &[Level<'_>], steps: &mut Vec<GammaStep>) -> Option<f64> {
+        let mut ranked: Vec<&Level<'_>> = levels.iter().collect();
+        ranked.sort_by(|a, b| a.gamma_opt.total_cmp(&b.gamma_opt));
+        let mut best: Option<f64> = None;
+        for level in ranked.into_iter().take(CONFIRM_LEVELS) {
+            // Claims only rise from here: none below the best level found can come.
+            if best.is_some_and(|b| b <= level.gamma_opt) {
+                break;
+            }
+            let mut refuted = false;
+            let mut found = None;
+            for delta in CONFIRM_MARGINS {
+                match self.attempt(level, level.gamma_opt * (1.0 + delta), steps) {
+                    // Certified just above a claim nothing refuted: the claim stands (or the
+                    // tightened level, if lower); above a refuted one, the certified level.
+                    Ok((_, c)) => {
+                        found = Some(if refuted {
+                            c.gamma
+                        } else {
+                            c.gamma.min(level.gamma_opt)
+                        });
+                        break;
+                    }
+                    Err(r) => refuted |= refutes(&r, level.gamma_opt, delta),
+                }
+            }
+            if found.is_none() && !refuted {
+                found = Some(level.gamma_opt);
+            }
+            if let Some(g) = found {
+                best = Some(best.map_or(g, |b: f64| b.min(g)));
+            }
+        }
+        best
+    }
+
     /// The central controller of `level`'s regularised plant at γ, certified on the user's
     /// plant and tightened; `Err` says why not (and is recorded on the last step).
     fn deliver(
@@ -312,39 +400,57 @@ impl Target<'_> {
         gamma: f64,
         steps: &mut Vec<GammaStep>,
     ) -> Result<(StateSpace, HinfCertificate), String> {
-        let delivered = level.prepared.central_at(gamma, steps).and_then(|(k, pair)| {
-            let provenance = Provenance {
-                method: HinfMethod::Regularized,
-                route: ControllerRoute::Central,
-                pair: Some(&pair),
-                regularization: Some(level.epsilon),
-                gamma_opt_kind: GammaOptKind::Infimum,
-            };
-            let (plant, nmeas, ncon) = (self.plant, self.nmeas, self.ncon);
-            let certificate = certify(
-                plant,
-                nmeas,
-                ncon,
-                &k,
-                gamma,
-                &provenance,
-                self.bracketed,
-                self.options.norm_rel_tol,
-            )?;
-            let certificate = tighten(
-                plant,
-                nmeas,
-                ncon,
-                &k,
-                certificate,
-                &provenance,
-                self.bracketed,
-                self.options,
-            );
-            Ok((k, certificate))
-        });
-        if let (Err(reason), Some(step)) = (&delivered, steps.last_mut()) {
-            step.rejected = Some(reason.clone());
+        self.attempt(level, gamma, steps).map_err(|r| r.reason)
+    }
+
+    /// [`Self::deliver`], saying whether a failure proves the controller misses γ.
+    fn attempt(
+        &self,
+        level: &Level<'_>,
+        gamma: f64,
+        steps: &mut Vec<GammaStep>,
+    ) -> Result<(StateSpace, HinfCertificate), Rejection> {
+        let delivered = level
+            .prepared
+            .central_at(gamma, steps)
+            .map_err(|reason| Rejection {
+                reason,
+                proven: false,
+                attained: None,
+            })
+            .and_then(|(k, pair)| {
+                let provenance = Provenance {
+                    method: HinfMethod::Regularized,
+                    route: ControllerRoute::Central,
+                    pair: Some(&pair),
+                    regularization: Some(level.epsilon),
+                    gamma_opt_kind: GammaOptKind::Infimum,
+                };
+                let (plant, nmeas, ncon) = (self.plant, self.nmeas, self.ncon);
+                let certificate = judge(
+                    plant,
+                    nmeas,
+                    ncon,
+                    &k,
+                    gamma,
+                    &provenance,
+                    self.bracketed,
+                    self.options.norm_rel_tol,
+                )?;
+                let certificate = tighten(
+                    plant,
+                    nmeas,
+                    ncon,
+                    &k,
+                    certificate,
+                    &provenance,
+                    self.bracketed,
+                    self.options,
+                );
+                Ok((k, certificate))
+            });
+        if let (Err(r), Some(step)) = (&delivered, steps.last_mut()) {
+            step.rejected = Some(r.reason.clone());
         }
         delivered
     }
