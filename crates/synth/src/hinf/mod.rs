@@ -132,8 +132,9 @@ const FALLBACK_START: f64 = 10.0;
 /// the Riccati γ-iteration for a regular plant, the ε-regularisation ([`regularize`]) for a
 /// singular one (D12 or D21 rank deficient, or A3/A4 failing), and the LMIs
 /// ([`lmi_route`]) when that does not deliver (up to [`route::LMI_FALLBACK_MAX_STATES`]
-/// states). Every route certifies its controller on `P`
-/// itself. A plant that fails A1 is refused by every route, naming the mode.
+/// states). Every route certifies its controller on `P` itself. A plant that fails A1 is
+/// refused by every route, naming the mode. When every method `Auto` tries fails, the error
+/// is the first one's (the method the plant called for).
 pub fn synthesize(
     plant: &StateSpace,
     nmeas: usize,
@@ -152,6 +153,7 @@ pub fn synthesize(
     let mut reason = choice.reason;
     let mut method = choice.method;
     let mut outcome = run(method);
+    let mut first_error = None;
     if options.method == HinfMethod::Auto {
         while let Err(e) = &outcome
             && let Some(next) = route::fallback(method, e, plant.nstates())
@@ -161,10 +163,15 @@ pub fn synthesize(
                 method.name(),
                 next.name()
             );
+            first_error.get_or_insert_with(|| e.clone());
             method = next;
             outcome = run(method);
         }
     }
+    let outcome = match (outcome, first_error) {
+        (Err(_), Some(first)) => Err(first),
+        (outcome, _) => outcome,
+    };
     outcome.map(|mut design| {
         design.certificate.method_reason = reason.clone();
         design.method = route::MethodChoice {
