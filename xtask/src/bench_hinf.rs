@@ -136,7 +136,7 @@ fn reference_cell(row: &BenchmarkRow) -> String {
 
 /// The method column: `Riccati`, `Regularized`, `Lmi` (or `—` without a controller).
 fn method_cell(row: &BenchmarkRow) -> &'static str {
-    row.outcome.as_ref().map_or("—", |d| d.method.method.name())
+    row.outcome.as_ref().map_or("—", |d| d.certificate.method.name())
 }
 
 fn table(rows: &[BenchmarkRow], summary: &Summary) -> String {
@@ -220,8 +220,8 @@ fn row_json(row: &BenchmarkRow) -> Value {
         "norm_over_gamma": design.map(|d| d.certificate.norm_over_gamma),
         "closed_loop_abscissa": design.map(|d| d.certificate.closed_loop_abscissa),
         "closed_loop_hinf_norm": design.map(|d| d.certificate.closed_loop_hinf_norm),
-        "method": design.map(|d| d.method.method.name()),
-        "method_reason": design.map(|d| d.method.reason.clone()),
+        "method": design.map(|d| d.certificate.method.name()),
+        "method_reason": design.map(|d| d.certificate.method_reason.clone()),
         "gamma_opt_kind": design.map(|d| format!("{:?}", d.certificate.gamma_opt_kind)),
         "gamma_lower": design.map(|d| d.certificate.gamma_lower),
         "epsilon_z": design.and_then(|d| d.certificate.regularization.and_then(|r| r.epsilon_z)),

@@ -108,13 +108,13 @@ fn compleib_verdicts_and_independent_closed_loop_check() {
     );
     for (plant, row) in plants.iter().zip(&rows) {
         match (&plant.class, &row.outcome) {
-            (PlantClass::Regular { .. }, Ok(d)) if d.method.method != HinfMethod::Riccati => writeln!(
+            (PlantClass::Regular { .. }, Ok(d)) if d.certificate.method != HinfMethod::Riccati => writeln!(
                 failures,
                 "  {}: a regular plant solved by {:?} ({})",
-                plant.name, d.method.method, d.method.reason
+                plant.name, d.certificate.method, d.certificate.method_reason
             )
             .unwrap(),
-            (PlantClass::Singular { .. }, Ok(d)) if d.method.method == HinfMethod::Riccati => {
+            (PlantClass::Singular { .. }, Ok(d)) if d.certificate.method == HinfMethod::Riccati => {
                 writeln!(failures, "  {}: a singular plant solved by Riccati", plant.name).unwrap()
             }
             (PlantClass::Singular { .. }, Err(e @ HinfError::Assumption { assumption: "A2", .. })) => {

@@ -51,15 +51,15 @@ const ROUTES_REL_TOL: f64 = 1e-2;
 fn check_against_lmi(name: &str, plant: &StateSpace) {
     let auto = design_and_check(name, plant, 1, 1);
     assert_eq!(
-        auto.method.method,
+        auto.certificate.method,
         HinfMethod::Regularized,
         "{name}: {}",
-        auto.method.reason
+        auto.certificate.method_reason
     );
     assert!(
-        auto.method.reason.contains("singular"),
+        auto.certificate.method_reason.contains("singular"),
         "{name}: {}",
-        auto.method.reason
+        auto.certificate.method_reason
     );
     assert_eq!(auto.certificate.gamma_opt_kind, GammaOptKind::Infimum);
     assert!(auto.certificate.regularization.is_some(), "{name}: ε recorded");
@@ -68,7 +68,7 @@ fn check_against_lmi(name: &str, plant: &StateSpace) {
         ..HinfOptions::default()
     };
     let lmi = synthesize(plant, 1, 1, &lmi_options).unwrap_or_else(|e| panic!("{name}: LMI route: {e}"));
-    assert_eq!(lmi.method.method, HinfMethod::Lmi);
+    assert_eq!(lmi.certificate.method, HinfMethod::Lmi);
     let rel = auto.gamma_opt / lmi.gamma_opt - 1.0;
     assert!(
         rel.abs() <= ROUTES_REL_TOL,

@@ -102,7 +102,6 @@ pub(super) fn synthesize(
                     controller,
                     gamma: certificate.gamma,
                     gamma_opt: certificate.gamma_opt,
-                    method: route::MethodChoice::of(HinfMethod::Lmi),
                     h2_norm: None,
                     steps: Vec::new(),
                     epsilon_path: Vec::new(),

@@ -96,8 +96,6 @@ pub struct HinfDesign {
     /// γ_opt to `gamma_rel_tol` or, for a singular problem, the infimum approached (see
     /// [`HinfCertificate::gamma_opt_kind`]).
     pub gamma_opt: f64,
-    /// The method that delivered the controller (never `Auto`) and why it was used.
-    pub method: route::MethodChoice,
     /// The closed-loop H∞ norm of the H2 controller (an upper bound of γ_opt), when the H2
     /// problem could be solved.
     pub h2_norm: Option<f64>,
@@ -173,11 +171,7 @@ pub fn synthesize(
         (outcome, _) => outcome,
     };
     outcome.map(|mut design| {
-        design.certificate.method_reason = reason.clone();
-        design.method = route::MethodChoice {
-            method: design.certificate.method,
-            reason,
-        };
+        design.certificate.method_reason = reason;
         design
     })
 }
@@ -371,7 +365,6 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
                         controller,
                         gamma,
                         gamma_opt,
-                        method: route::MethodChoice::of(HinfMethod::Riccati),
                         h2_norm,
                         steps,
                         epsilon_path: Vec::new(),
@@ -417,7 +410,6 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
                     controller: k,
                     gamma,
                     gamma_opt: fallback.gamma_opt,
-                    method: route::MethodChoice::of(HinfMethod::Riccati),
                     h2_norm,
                     steps,
                     epsilon_path: Vec::new(),
@@ -540,7 +532,6 @@ fn synthesize_blocks(
                     controller,
                     gamma,
                     gamma_opt,
-                    method: route::MethodChoice::of(HinfMethod::Riccati),
                     h2_norm,
                     steps,
                     epsilon_path: Vec::new(),

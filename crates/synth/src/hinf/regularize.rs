@@ -237,7 +237,6 @@ pub(super) fn synthesize(
             controller,
             gamma: certificate.gamma,
             gamma_opt: certificate.gamma_opt,
-            method: route::MethodChoice::of(HinfMethod::Regularized),
             h2_norm: None,
             steps,
             epsilon_path: epsilon_path.clone(),

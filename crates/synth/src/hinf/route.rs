@@ -6,7 +6,7 @@ use lti::interconnect::Partition;
 use super::normalize::{check_rank, svd};
 use super::{HinfError, HinfMethod};
 
-/// The method used for a plant and why.
+/// The method chosen for a plant and why (recorded as the certificate's `method_reason`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MethodChoice {
     /// The method (never `Auto`).
@@ -14,16 +14,6 @@ pub struct MethodChoice {
     /// Why it was chosen: the rank of D12 and D21, or the design file's choice, and any
     /// method tried before it that did not deliver.
     pub reason: String,
-}
-
-impl MethodChoice {
-    /// `method` with no reason yet.
-    pub fn of(method: HinfMethod) -> Self {
-        Self {
-            method,
-            reason: String::new(),
-        }
-    }
 }
 
 /// The method for `p` when `requested`: the requested one unless `Auto`; for `Auto`,
