@@ -6,6 +6,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
+mod analyze;
 mod bench_hinf;
 mod evaluate;
 mod hinf_text;
@@ -48,6 +49,8 @@ enum Command {
     Simulate(simulate::Args),
     /// The trade-off study over the scenario's designs: tables, report, plots.
     Evaluate(evaluate::Args),
+    /// The frequency-domain views of an H∞ controller file: σ plots, specification, margins.
+    Analyze(analyze::Args),
     /// Run the H∞ synthesis on the COMPleib benchmark plants and judge every result.
     BenchHinf(bench_hinf::Args),
 }
@@ -61,6 +64,7 @@ fn main() -> ExitCode {
         Command::Model(args) => model::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Evaluate(args) => evaluate::run(args),
+        Command::Analyze(args) => analyze::run(args),
         Command::BenchHinf(args) => bench_hinf::run(args),
     };
     match result {

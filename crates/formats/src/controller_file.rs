@@ -14,12 +14,14 @@ use crate::physical::PlantDescription;
 use crate::psm::PsmRecord;
 use crate::ron_text::{parse_ron, write_ron_atomically};
 use crate::specs::MbPdDesign;
+use crate::weights::{HinfWeights, WeightBlock};
 
 /// Format tag of controller files. Version 2 holds the certificate records of
 /// [`crate::certificate`] and the [`Toolchain`] that wrote the file; version 3 adds to the H∞
 /// certificate the method and its reason, ε, what γ_opt is, and the controller's
-/// conditioning, and moves the Riccati evidence into its own optional record.
-pub const FORMAT: &str = "ffsms-controller/3";
+/// conditioning, and moves the Riccati evidence into its own optional record; version 4 adds
+/// mixed-sensitivity controllers, which record the plant `G` and the weights.
+pub const FORMAT: &str = "ffsms-controller/4";
 
 /// The build of the toolchain that wrote a controller file: part of its cache key, so that
 /// a controller is synthesised again after an upgrade, and the same on every machine for
@@ -78,6 +80,8 @@ pub enum ControllerKind {
     MbPd(MbPdController),
     /// The MB-PD law with an H∞ term (12).
     MbPdHinf(Box<MbPdHinfController>),
+    /// An H∞ controller `u = K e` of a mixed-sensitivity design, with `G` and the weights.
+    MixedSensitivity(Box<MixedSensitivityController>),
     /// Vertex controllers of a polytopic plant (`Polytope` design, like `hinfgs`).
     Polytopic(Box<PolytopicController>),
     /// The LPV/H∞ law (34)–(39): vertex controllers scheduled on the PSM parameters θ.
@@ -86,12 +90,13 @@ pub enum ControllerKind {
 
 impl ControllerKind {
     /// The kind's name in `inspect --json` (`"hinf"`, `"mbpd"`, `"mbpd_hinf"`,
-    /// `"polytopic_hinf"`, `"lpv_hinf"`).
+    /// `"mixed_sensitivity"`, `"polytopic_hinf"`, `"lpv_hinf"`).
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::Hinf(_) => "hinf",
             Self::MbPd(_) => "mbpd",
             Self::MbPdHinf(_) => "mbpd_hinf",
+            Self::MixedSensitivity(_) => "mixed_sensitivity",
             Self::Polytopic(_) => "polytopic_hinf",
             Self::LpvHinf(_) => "lpv_hinf",
         }
@@ -103,13 +108,14 @@ impl ControllerKind {
             Self::Hinf(h) => Some(h),
             Self::MbPd(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
             Self::MbPdHinf(m) => Some(&m.hinf),
+            Self::MixedSensitivity(m) => Some(&m.hinf),
         }
     }
 
     /// The MB-PD gains and frequencies, for kinds that have them.
     pub fn mbpd(&self) -> Option<&MbPdController> {
         match self {
-            Self::Hinf(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
+            Self::Hinf(_) | Self::MixedSensitivity(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
             Self::MbPd(m) => Some(m),
             Self::MbPdHinf(m) => Some(&m.mbpd),
         }
@@ -122,7 +128,7 @@ impl ControllerKind {
             Self::MbPd(m) => Some(&m.model),
             Self::MbPdHinf(m) => Some(&m.mbpd.model),
             Self::LpvHinf(l) => Some(&l.model),
-            Self::Hinf(_) | Self::Polytopic(_) => None,
+            Self::Hinf(_) | Self::MixedSensitivity(_) | Self::Polytopic(_) => None,
         }
     }
 
@@ -154,6 +160,25 @@ pub struct MbPdHinfController {
     /// The MB-PD part (with `model_coriolis: false` when ĉ_h = 0 as in Section IV.2).
     pub mbpd: MbPdController,
     /// The H∞ controller with its generalized plant (13)–(18) and certificate.
+    pub hinf: HinfController,
+    /// The weights (46)–(47) as the design file wrote them.
+    pub weights: HinfWeights,
+}
+
+/// A mixed-sensitivity controller: `u = K e`, `e = r − y`, designed on the generalized plant
+/// of [`lti::mixsyn::augmented_plant`] built from `g` and the weights.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MixedSensitivityController {
+    /// The plant `G` (the minimal realisation the design used).
+    pub g: Realization,
+    /// `W_S` as the design file wrote it.
+    pub ws: Option<WeightBlock>,
+    /// `W_U` as the design file wrote it.
+    pub wu: Option<WeightBlock>,
+    /// `W_T` as the design file wrote it.
+    pub wt: Option<WeightBlock>,
+    /// The H∞ controller with the generalized plant and its certificate.
     pub hinf: HinfController,
 }
 
@@ -194,6 +219,8 @@ pub struct LpvHinfController {
     pub vertex_theta: Vec<Vec<f64>>,
     /// The vertex controllers with their plants and certificate.
     pub polytopic: PolytopicController,
+    /// The weights (49) as the design file wrote them.
+    pub weights: HinfWeights,
 }
 
 /// A state-space realization in a file.

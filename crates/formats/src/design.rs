@@ -55,6 +55,9 @@ pub enum PlantSpec {
     /// The MB-PD law plus an H∞ term (12), designed on the generalized plant of (13)–(18)
     /// with the weights (19)–(20), (46)–(47).
     MbPdHinf(Box<MbPdHinfSpec>),
+    /// A mixed-sensitivity problem (like `mixsyn(G, W_S, W_U, W_T)`): the generalized plant
+    /// of [`lti::mixsyn`] from the plant `G` and the weights on `S`, `K S`, `T`.
+    MixedSensitivity(Box<crate::mixed::MixedSensitivitySpec>),
     /// A polytopic plant given by its vertices (like `hinfgs(pdP)`): B2, C2, D12, D21 the
     /// same at every vertex, D22 = 0.
     Polytope(PolytopeSpec),
@@ -279,7 +282,9 @@ impl Design {
     /// design file).
     pub fn physical_file(&self) -> Option<PathBuf> {
         let reference = match &self.file.plant {
-            PlantSpec::StateSpace(_) | PlantSpec::Polytope(_) => return None,
+            PlantSpec::StateSpace(_) | PlantSpec::MixedSensitivity(_) | PlantSpec::Polytope(_) => {
+                return None;
+            }
             PlantSpec::MbPd(m) => &m.physical,
             PlantSpec::MbPdHinf(h) => &h.mbpd.physical,
             PlantSpec::LpvHinf(l) => &l.physical,

@@ -5,6 +5,8 @@
 //!   `Polytope` plants;
 //! - [`specs`], [`options`], [`weights`]: the plant specifications, the settings sections
 //!   and the weighting functions (with their realizations) a design file holds;
+//! - [`mixed`]: mixed-sensitivity designs (`G` as a system or a transfer matrix, `W_S`,
+//!   `W_U`, `W_T`);
 //! - [`physical`]: the plant description (`designs/plant.ron`);
 //! - [`controller_file`], [`certificate`], [`psm`]: controller files, the certificate records
 //!   they carry and the PSM record of LPV/H∞ controllers;
@@ -22,6 +24,7 @@ pub mod controller_file;
 pub mod design;
 mod error;
 pub mod matrix_rows;
+pub mod mixed;
 pub mod options;
 pub mod physical;
 pub mod psm;
@@ -37,6 +40,7 @@ pub use controller_file::{ControllerFile, ControllerKind, FORMAT, Toolchain};
 pub use design::{Design, DesignFile, PartitionedPlant, PlantSpec};
 pub use error::{FormatError, Position, ShapeMismatch, error_chain};
 pub use matrix_rows::MatrixRows;
+pub use mixed::{MixedSensitivity, MixedSensitivitySpec, SystemSpec, TransferEntry};
 pub use options::{HinfMethod, HinfOptions, LpvOptions, Order, PsmOptions, Scaling, SdpSettings};
 pub use physical::{PhysicalError, PlantDescription};
 pub use psm::PsmRecord;

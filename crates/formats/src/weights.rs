@@ -59,7 +59,7 @@ pub enum WeightErrorKind {
     #[error(transparent)]
     Rational(RationalError),
     /// A pole has a non-negative real part.
-    #[error("unstable: pole {re} + {im}i has Re ≥ 0; weights must be stable")]
+    #[error("unstable: pole {re} + {im}i has Re ≥ 0; weights must be stable{}", imaginary_axis_hint(*re, *im))]
     Unstable {
         /// Real part of the pole.
         re: f64,
@@ -236,6 +236,19 @@ impl ScalarWeight {
                 Ok(vec![section; k as usize])
             }
         }
+    }
+}
+
+/// What to do about a pole on the imaginary axis (an integrator in a performance weight, as
+/// the textbook designs write `W_S = 1/s`): its mode is not reachable from the control, so the
+/// generalized plant is not stabilisable (A1).
+fn imaginary_axis_hint(re: f64, im: f64) -> &'static str {
+    if re.abs() <= 1e-9 * im.abs().max(1.0) {
+        " (a pole on the imaginary axis, such as an integrator, is not stabilisable by the \
+         controller: assumption A1 fails; move it to −ε, e.g. den: [1.0, 1e-4] for 1/s, as the \
+         textbook mixed-sensitivity examples do)"
+    } else {
+        ""
     }
 }
 

@@ -60,4 +60,22 @@ pub enum LtiError {
         /// Which routine.
         routine: &'static str,
     },
+    /// A numerical option (such as a tolerance) is outside its valid range.
+    #[error("option {option} = {value} is outside its valid range {range}")]
+    InvalidOption {
+        /// Which option (e.g. `"rel_tol"`).
+        option: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The valid range, e.g. `"[0, 1)"`.
+        range: &'static str,
+    },
+    /// Breaking loop `channel` of a multi-loop system with the other loops closed gives an
+    /// improper scalar loop transfer: the diagonal entry `(S)_ii` of the sensitivity vanishes at
+    /// infinite frequency.
+    #[error("loop {channel} broken with the other loops closed is improper: (S)_ii(∞) = 0")]
+    ImproperLoop {
+        /// The loop (0-based).
+        channel: usize,
+    },
 }

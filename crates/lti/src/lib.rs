@@ -4,7 +4,10 @@
 //! dimensions. The crate provides the interconnections used to build generalized plants and
 //! closed loops (series, parallel, feedback, lower LFT `P ⋆ K`), frequency responses, the
 //! spectral abscissa and the H∞ norm by the level-set (Bruinsma–Steinbuch) method, and the
-//! multilinear polytopic coordinates of a point of a box ([`polytope`]).
+//! multilinear polytopic coordinates of a point of a box ([`polytope`]). For the frequency
+//! domain views of a design it has the mixed-sensitivity plant ([`mixsyn`]), the loop
+//! sensitivities ([`loops`]), singular-value curves on adaptive grids ([`frequency`]), loop
+//! margins ([`margins`]) and minimal realisations ([`minreal`]).
 
 #![warn(missing_docs)]
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
@@ -13,9 +16,14 @@
 pub mod blocks;
 pub mod discretize;
 mod error;
+pub mod frequency;
 pub mod hinf_norm;
 pub mod interconnect;
 pub mod linalg;
+pub mod loops;
+pub mod margins;
+pub mod minreal;
+pub mod mixsyn;
 mod partitioned;
 pub mod polytope;
 pub mod rational;

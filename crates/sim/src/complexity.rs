@@ -54,6 +54,11 @@ impl Complexity {
                         .map(block_parameters)
                         .sum::<usize>()
             }
+            PlantSpec::MixedSensitivity(spec) => [&spec.ws, &spec.wu, &spec.wt]
+                .into_iter()
+                .flatten()
+                .map(block_parameters)
+                .sum::<usize>(),
             PlantSpec::Polytope(_) => 0,
             PlantSpec::LpvHinf(spec) => {
                 let w = &spec.weights;

@@ -11,10 +11,12 @@
 //! * [`closed_loop`] — one run; [`record`], [`metrics`]: what it measures.
 //! * [`run`] — a run set up from a scenario and a controller file (`xtask simulate`).
 //! * [`study`] — the trade-off study over the designs (`xtask evaluate`), [`monte_carlo`].
+//! * [`analysis`] — the frequency-domain views of an H∞ controller file (`xtask analyze`).
 //! * [`report`], [`plot`]: `reports/<run>/`.
 
 #![warn(missing_docs)]
 
+pub mod analysis;
 pub mod closed_loop;
 pub mod complexity;
 mod error;

@@ -49,6 +49,17 @@ pub enum SynthError {
         /// Why.
         source: HinfError,
     },
+    /// H∞ synthesis of a mixed-sensitivity design failed while `G` has poles on the imaginary
+    /// axis: the message says what to do about them.
+    #[error("{}: H∞ synthesis failed; {hint}", path.display())]
+    MixedSensitivity {
+        /// The design file.
+        path: PathBuf,
+        /// The imaginary-axis poles of G and the way out.
+        hint: String,
+        /// Why.
+        source: HinfError,
+    },
     /// Polytopic (LMI) synthesis failed.
     #[error("{}: polytopic H∞ synthesis failed", path.display())]
     Lpv {

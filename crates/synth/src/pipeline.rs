@@ -4,9 +4,10 @@ use std::time::Instant;
 
 use formats::controller_file::{
     ControllerFile, ControllerKind, FORMAT, GammaTrace, HinfController, LpvHinfController, MbPdController,
-    MbPdHinfController, PartitionedPlant, PolytopicController, Realization, Toolchain, VertexEntry,
+    MbPdHinfController, MixedSensitivityController, PartitionedPlant, PolytopicController, Realization,
+    Toolchain, VertexEntry,
 };
-use formats::{Design, PlantDescription, PlantSpec};
+use formats::{Design, FormatError, MixedSensitivitySpec, PlantDescription, PlantSpec};
 use lti::Partitioned;
 
 use crate::error::SynthError;
@@ -46,7 +47,11 @@ pub fn synthesize_design_reporting(
                     model,
                 },
                 hinf,
+                weights: spec.weights.clone(),
             }))
+        }
+        PlantSpec::MixedSensitivity(spec) => {
+            ControllerKind::MixedSensitivity(Box::new(mixed_part(design, spec)?))
         }
         PlantSpec::Polytope(spec) => {
             let vertices = design.polytope_vertices(spec)?;
@@ -61,6 +66,7 @@ pub fn synthesize_design_reporting(
                 psm: built.psm.record(),
                 vertex_theta: built.vertex_theta,
                 polytopic: polytopic_part(design, &built.vertices, progress)?,
+                weights: spec.weights.clone(),
             }))
         }
     };
@@ -111,6 +117,50 @@ fn polytopic_part(
             .collect(),
         certificate: d.certificate,
     })
+}
+
+fn mixed_part(
+    design: &Design,
+    spec: &MixedSensitivitySpec,
+) -> Result<MixedSensitivityController, SynthError> {
+    let checked = spec.check(design)?;
+    let plant = checked.generalized_plant().map_err(|e| FormatError::Invalid {
+        path: design.path.clone(),
+        position: None,
+        field: "plant".into(),
+        message: format!("the mixed-sensitivity plant cannot be built: {e}"),
+    })?;
+    let hinf = hinf_part(design, &plant).map_err(|e| match e {
+        SynthError::Hinf { path, source } if !checked.imaginary_axis_poles().is_empty() => {
+            SynthError::MixedSensitivity {
+                path,
+                hint: imaginary_axis_hint(&checked.imaginary_axis_poles()),
+                source,
+            }
+        }
+        other => other,
+    })?;
+    Ok(MixedSensitivityController {
+        g: Realization::of(&checked.g),
+        ws: spec.ws.clone(),
+        wu: spec.wu.clone(),
+        wt: spec.wt.clone(),
+        hinf,
+    })
+}
+
+/// What to do when `G` has poles on the imaginary axis and the synthesis fails.
+fn imaginary_axis_hint(poles: &[faer::c64]) -> String {
+    let list = poles
+        .iter()
+        .map(|p| format!("{:.3e}{:+.3e}i", p.re, p.im))
+        .collect::<Vec<_>>()
+        .join(", ");
+    format!(
+        "G has poles on the imaginary axis ({list}); the reference r does not excite them, so the \
+         assumptions on P21 (A4) or P12 (A3) fail there: move each to −ε (e.g. s + 1e-4 in place of s), \
+         as the textbook mixed-sensitivity examples do"
+    )
 }
 
 fn hinf_part(design: &Design, plant: &Partitioned) -> Result<HinfController, SynthError> {

@@ -61,7 +61,10 @@ pub fn of(controller: &StudyController) -> DesignFacts {
     let weights = match &controller.design.file.plant {
         PlantSpec::MbPdHinf(spec) => Some(weights_text(&spec.weights)),
         PlantSpec::LpvHinf(spec) => Some(weights_text(&spec.weights)),
-        PlantSpec::StateSpace(_) | PlantSpec::MbPd(_) | PlantSpec::Polytope(_) => None,
+        PlantSpec::StateSpace(_)
+        | PlantSpec::MixedSensitivity(_)
+        | PlantSpec::MbPd(_)
+        | PlantSpec::Polytope(_) => None,
     };
     let pd = controller.file.controller.mbpd().map(|m| {
         let d = &m.design;

@@ -1,0 +1,192 @@
+//! `cargo xtask analyze CONTROLLER.ron [--out DIR] [--json] [--frequency-range LO,HI]
+//! [--vertex K]`: the frequency-domain views of an H∞ controller file.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use formats::ControllerFile;
+use lti::margins::{ClassicalMargins, DiskMargin};
+use sim::analysis::{Analysis, AnalysisOptions, LoopPoint, analyze, figures};
+
+/// Arguments of `analyze`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The controller file.
+    file: PathBuf,
+    /// Directory for the figures `<name>_sigma.svg`, `<name>_specification.svg`,
+    /// `<name>_weights.svg`.
+    #[arg(long, default_value = "reports/analysis")]
+    out: PathBuf,
+    /// Print the peaks, weighted peaks and margins as JSON.
+    #[arg(long)]
+    json: bool,
+    /// The plotting grid's range in rad/s, `LO,HI` (default: a decade beyond the poles).
+    #[arg(long, value_parser = parse_range)]
+    frequency_range: Option<(f64, f64)>,
+    /// For a polytopic or LPV file: the vertex to analyse.
+    #[arg(long, default_value_t = 0)]
+    vertex: usize,
+}
+
+/// `LO,HI` with `0 < LO < HI`, both finite.
+fn parse_range(text: &str) -> Result<(f64, f64), String> {
+    let (lo, hi) = text
+        .split_once(',')
+        .ok_or_else(|| format!("{text:?} is not LO,HI (two frequencies in rad/s separated by a comma)"))?;
+    let number = |s: &str| {
+        s.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{s:?} in {text:?} is not a number"))
+    };
+    let (lo, hi) = (number(lo)?, number(hi)?);
+    if !(lo > 0.0 && hi > lo && hi.is_finite()) {
+        return Err(format!(
+            "the range {lo},{hi} is invalid: it needs 0 < LO < HI, both finite (rad/s)"
+        ));
+    }
+    Ok((lo, hi))
+}
+
+/// Analyses the file, writes the figures, prints the summary or JSON.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let file = ControllerFile::load(&args.file)?;
+    let options = AnalysisOptions {
+        vertex: args.vertex,
+        frequency_range: args.frequency_range,
+    };
+    let analysis = analyze(&file, options).with_context(|| format!("analysing {}", args.file.display()))?;
+    let written = write_figures(&args.out, &analysis)?;
+    if args.json {
+        let mut v = analysis.to_json();
+        v["figures"] = serde_json::json!(
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+        );
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    print_summary(&analysis);
+    for path in &written {
+        println!("written      {}", path.display());
+    }
+    Ok(())
+}
+
+/// Writes the figures into a temporary directory inside `out`, then moves them in place, so
+/// that a failure leaves no partial figure.
+pub fn write_figures(out: &Path, analysis: &Analysis) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let staging = tempfile::Builder::new()
+        .prefix(".analysis-")
+        .tempdir_in(out)
+        .with_context(|| format!("creating a temporary directory in {}", out.display()))?;
+    let drafts = figures::write(staging.path(), analysis)?;
+    drafts
+        .iter()
+        .map(|draft| {
+            let name = draft.file_name().context("a figure without a file name")?;
+            let target = out.join(name);
+            std::fs::rename(draft, &target)
+                .with_context(|| format!("moving the figure to {}", target.display()))?;
+            Ok(target)
+        })
+        .collect()
+}
+
+fn print_summary(a: &Analysis) {
+    println!("name         {} ({})", a.name, a.kind);
+    if let Some(k) = a.vertex {
+        println!("vertex       {k}");
+    }
+    println!("gamma        {:.9e}", a.gamma);
+    println!(
+        "closed loop  ‖T_zw‖∞ {:.9e} at ω = {:.4e} rad/s (level set); ratio to γ {:.8}",
+        a.closed_loop_peak.value,
+        a.closed_loop_peak.frequency,
+        a.closed_loop_peak.value / a.gamma
+    );
+    for f in &a.functions {
+        let weighted = f.weighted_peak_over_gamma.map_or_else(
+            || "unweighted".to_string(),
+            |p| format!("max σ̄(W·{})/γ {:.8} at ω = {:.4e}", f.name, p.value, p.frequency),
+        );
+        println!(
+            "{:<12} peak {:.6e} at ω = {:.4e} rad/s; {weighted}  ({})",
+            f.name, f.peak.value, f.peak.frequency, f.description
+        );
+    }
+    if !a.convention.is_empty() {
+        println!("loop         {}", a.convention);
+    }
+    for point in &a.margins {
+        print_loop_point(point);
+    }
+    for note in &a.notes {
+        println!("note         {note}");
+    }
+}
+
+fn print_loop_point(p: &LoopPoint) {
+    for m in &p.loop_at_a_time {
+        println!(
+            "margins      at {}, loop {}: {}; disk {}",
+            p.name,
+            m.channel,
+            classical_text(&m.classical),
+            disk_text(&m.disk)
+        );
+    }
+    if let Some(multi) = &p.multiloop {
+        println!(
+            "margins      at {}, all loops at once: disk {} (μ bounds: α ≤ {:.6})",
+            p.name,
+            disk_text(&multi.guaranteed),
+            multi.alpha_upper
+        );
+    }
+}
+
+fn classical_text(c: &ClassicalMargins) -> String {
+    let gm = c.gain_margin().map_or_else(
+        || "GM ∞".to_string(),
+        |g| {
+            format!(
+                "GM {:.4} ({:+.2} dB) at {:.4e} rad/s",
+                g.margin,
+                20.0 * g.margin.log10(),
+                g.frequency
+            )
+        },
+    );
+    let pm = c.phase_margin().map_or_else(
+        || "PM ∞ (|L| never crosses 1)".to_string(),
+        |p| format!("PM {:.2}° at {:.4e} rad/s", p.margin, p.frequency),
+    );
+    let stability = if c.closed_loop_stable {
+        ""
+    } else {
+        " (closed loop UNSTABLE)"
+    };
+    format!("{gm}, {pm}{stability}")
+}
+
+/// `α = …: gain ×[lo, hi] (dB), phase ±…° at ω`.
+pub fn disk_text(d: &DiskMargin) -> String {
+    let (lo, hi) = d.gain_interval_db();
+    let hi_text = if hi.is_finite() {
+        format!("{hi:+.2}")
+    } else {
+        "+∞".into()
+    };
+    let lo_text = if lo.is_finite() {
+        format!("{lo:+.2}")
+    } else {
+        "−∞".into()
+    };
+    format!(
+        "α = {:.4}: gain [{lo_text}, {hi_text}] dB, phase ±{:.2}° at ω = {:.4e} rad/s",
+        d.alpha, d.phase_margin_deg, d.frequency
+    )
+}
