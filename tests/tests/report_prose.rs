@@ -32,7 +32,7 @@ fn report_with(edit: impl Fn(&str) -> String) -> String {
     }
     let controllers = sim::study::controllers(&setup, &controllers_dir, &toolchain).unwrap();
     let study = sim::study::run(setup, controllers, 0, &|| {}).unwrap();
-    sim::report::markdown(&study)
+    sim::report::markdown(&study, &[])
 }
 
 #[test]

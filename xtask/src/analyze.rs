@@ -23,9 +23,9 @@ pub struct Args {
     /// The plotting grid's range in rad/s, `LO,HI` (default: a decade beyond the poles).
     #[arg(long, value_parser = parse_range)]
     frequency_range: Option<(f64, f64)>,
-    /// For a polytopic or LPV file: the vertex to analyse.
-    #[arg(long, default_value_t = 0)]
-    vertex: usize,
+    /// For a polytopic or LPV file: the vertex to analyse (default 0).
+    #[arg(long)]
+    vertex: Option<usize>,
 }
 
 /// `LO,HI` with `0 < LO < HI`, both finite.
@@ -50,8 +50,15 @@ fn parse_range(text: &str) -> Result<(f64, f64), String> {
 /// Analyses the file, writes the figures, prints the summary or JSON.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let file = ControllerFile::load(&args.file)?;
+    if args.vertex.is_some() && file.controller.polytopic().is_none() {
+        anyhow::bail!(
+            "{}: --vertex applies to polytopic and LPV controllers; a {} controller has one closed loop",
+            args.file.display(),
+            file.controller.kind_name()
+        );
+    }
     let options = AnalysisOptions {
-        vertex: args.vertex,
+        vertex: args.vertex.unwrap_or(0),
         frequency_range: args.frequency_range,
     };
     let analysis = analyze(&file, options).with_context(|| format!("analysing {}", args.file.display()))?;

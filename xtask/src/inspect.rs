@@ -115,6 +115,12 @@ fn to_json(file: &ControllerFile) -> Value {
         );
         v["certificate"] = serde_json::to_value(&p.certificate).unwrap_or(Value::Null);
     }
+    if let formats::ControllerKind::MixedSensitivity(m) = &file.controller {
+        v["g"] = realization_json(&m.g);
+        for (key, block) in [("ws", &m.ws), ("wu", &m.wu), ("wt", &m.wt)] {
+            v[key] = serde_json::to_value(block).unwrap_or(Value::Null);
+        }
+    }
     if let formats::ControllerKind::LpvHinf(l) = &file.controller {
         v["psm"] = serde_json::to_value(&l.psm).unwrap_or(Value::Null);
         v["vertex_theta"] = json!(l.vertex_theta);
@@ -152,6 +158,9 @@ fn print_summary(file: &ControllerFile) {
         for note in &d.notes {
             println!("note         {note}");
         }
+    }
+    if let formats::ControllerKind::MixedSensitivity(m) = &file.controller {
+        print_mixed(m);
     }
     if let Some(p) = file.controller.polytopic() {
         let c = &p.certificate;
@@ -214,6 +223,40 @@ fn print_summary(file: &ControllerFile) {
                 println!("{line}");
             }
         }
+    }
+}
+
+/// The plant G and the weights of a mixed-sensitivity controller.
+fn print_mixed(m: &formats::controller_file::MixedSensitivityController) {
+    let g = &m.g;
+    println!(
+        "G            {}×{}, {} states (minimal); A = {:?}, B = {:?}, C = {:?}, D = {:?}",
+        g.d.nrows(),
+        g.d.ncols(),
+        g.a.nrows(),
+        g.a.rows(),
+        g.b.rows(),
+        g.c.rows(),
+        g.d.rows()
+    );
+    for (name, block) in [("W_S", &m.ws), ("W_U", &m.wu), ("W_T", &m.wt)] {
+        match block {
+            Some(block) => println!("{name:<12} {}", weight_block_text(name, block)),
+            None => println!("{name:<12} none (no such output)"),
+        }
+    }
+}
+
+/// A weight block as the design wrote it, with its gains at DC and at high frequency.
+fn weight_block_text(name: &str, block: &formats::weights::WeightBlock) -> String {
+    let written = ron::to_string(block).unwrap_or_default();
+    match block.check(name) {
+        Ok(w) => format!(
+            "{written}; |W| at DC {:?}, at ∞ {:?}",
+            w.dc_gains(),
+            w.high_frequency_gains()
+        ),
+        Err(e) => format!("{written} (does not check: {e})"),
     }
 }
 
@@ -347,6 +390,31 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
     use formats::{Design, PlantSpec};
     let design = Design::load(&args.file)?;
     println!("design       {}", design.file.name);
+    if let PlantSpec::MixedSensitivity(spec) = &design.file.plant {
+        println!("kind         mixed sensitivity (u = K e, e = r − y)");
+        let checked = spec.check(&design)?;
+        let g = &checked.g;
+        println!(
+            "G            {}×{}, {} states after minimal realisation ({} removed); poles {}",
+            g.noutputs(),
+            g.ninputs(),
+            g.nstates(),
+            checked.g_states_removed,
+            g.poles()
+                .unwrap_or_default()
+                .iter()
+                .map(|p| format!("{:.4e}{:+.4e}i", p.re, p.im))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+        for (name, block) in [("W_S", &spec.ws), ("W_U", &spec.wu), ("W_T", &spec.wt)] {
+            match block {
+                Some(block) => println!("{name:<12} {}", weight_block_text(name, block)),
+                None => println!("{name:<12} none (no such output)"),
+            }
+        }
+        return Ok(());
+    }
     let (kind, physical, weights) = match &design.file.plant {
         PlantSpec::MbPdHinf(spec) => ("MB-PD/H∞", &spec.mbpd.physical, &spec.weights),
         PlantSpec::LpvHinf(spec) => ("LPV/H∞ (PSM vertex plants)", &spec.physical, &spec.weights),

@@ -13,11 +13,13 @@ use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 use crate::SimError;
+use crate::analysis::{self, Analysis, AnalysisError, AnalysisOptions};
 use crate::error::io;
 use crate::plot;
 use crate::study::{ControllerOutcome, Study};
 
 pub mod describe;
+mod frequency;
 pub mod ranking;
 mod tables;
 
@@ -251,8 +253,9 @@ fn lpv_text(study: &Study, facts: &[DesignFacts]) -> String {
 }
 
 /// The text of `report.md`; the prose about the designs comes from their design and
-/// controller files.
-pub fn markdown(study: &Study) -> String {
+/// controller files. `analyses` are the frequency-domain views of the H∞ designs with the
+/// file names of their figures (empty: no such section).
+pub fn markdown(study: &Study, analyses: &[(Analysis, Vec<String>)]) -> String {
     let facts: Vec<_> = study
         .outcomes
         .iter()
@@ -277,6 +280,7 @@ pub fn markdown(study: &Study) -> String {
     s.push_str("\n## Ranking: requirements, Pareto front, weighted score\n\n");
     s.push_str(&ranking_text(study));
     s.push_str(&lpv_text(study, &facts));
+    s.push_str(&frequency::sections(analyses));
     s.push_str("\n## Metrics per joint\n\n");
     s.push_str(&metrics_table(study));
     if let Some(mc) = monte_carlo_table(study) {
@@ -293,7 +297,9 @@ pub fn markdown(study: &Study) -> String {
         "\n## Files\n\n- `<controller>.csv`: time series at the scenario's record rate (SI, radians; \
          `panel_tip` = 2 η).\n- `fig3a_joint_angles.svg`, `fig3b_torques.svg`, `fig4_errors.svg`: as the \
          paper's Figs. 3a, 3b and 4.\n- `base_attitude.svg`, `appendages.svg`: base attitude and rate, \
-         panel tip deflection and slosh displacement.\n",
+         panel tip deflection and slosh displacement.\n- `<controller>_sigma.svg`, \
+         `<controller>_specification.svg`, `<controller>_weights.svg`: the frequency-domain views of each \
+         H∞ design (`cargo xtask analyze`).\n",
     );
     s
 }
@@ -321,6 +327,30 @@ pub fn write_csv(path: &Path, record: &crate::record::Record) -> Result<(), SimE
     out.flush().map_err(io(path))
 }
 
+/// The frequency-domain views of every design with an H∞ part (vertex 0 for LPV/H∞), with
+/// their figures written into `dir`.
+fn frequency_views(study: &Study, dir: &Path) -> Result<Vec<(Analysis, Vec<String>)>, SimError> {
+    let mut views = Vec::new();
+    for o in &study.outcomes {
+        let analysis = match analysis::analyze(&o.controller.file, AnalysisOptions::default()) {
+            Ok(a) => a,
+            Err(AnalysisError::NoHinfPart { .. }) => continue,
+            Err(e) => {
+                return Err(SimError::Analysis {
+                    name: o.controller.name.clone(),
+                    message: formats::error_chain(&e),
+                });
+            }
+        };
+        let names = analysis::figures::write(dir, &analysis)?
+            .iter()
+            .filter_map(|p| p.file_name().and_then(|n| n.to_str()).map(str::to_string))
+            .collect();
+        views.push((analysis, names));
+    }
+    Ok(views)
+}
+
 /// Writes `reports/<run>/` for `study` and returns its path.
 pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
     std::fs::create_dir_all(reports).map_err(io(reports))?;
@@ -333,8 +363,9 @@ pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
     }
     let records: Vec<_> = study.outcomes.iter().map(|o| &o.record).collect();
     plot::write_all(tmp.path(), &records)?;
+    let analyses = frequency_views(study, tmp.path())?;
     let md = tmp.path().join("report.md");
-    std::fs::write(&md, markdown(study)).map_err(io(&md))?;
+    std::fs::write(&md, markdown(study, &analyses)).map_err(io(&md))?;
     let staged = tmp.keep();
     loop {
         let target = reports.join(next_run_name(reports)?);

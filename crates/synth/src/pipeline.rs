@@ -130,7 +130,7 @@ fn mixed_part(
         field: "plant".into(),
         message: format!("the mixed-sensitivity plant cannot be built: {e}"),
     })?;
-    let hinf = hinf_part(design, &plant).map_err(|e| match e {
+    let mut hinf = hinf_part(design, &plant).map_err(|e| match e {
         SynthError::Hinf { path, source } if !checked.imaginary_axis_poles().is_empty() => {
             SynthError::MixedSensitivity {
                 path,
@@ -140,6 +140,15 @@ fn mixed_part(
         }
         other => other,
     })?;
+    let axis_poles = checked.imaginary_axis_poles();
+    if !axis_poles.is_empty() && hinf.certificate.method != formats::HinfMethod::Riccati {
+        hinf.certificate.method_reason.push_str(&format!(
+            "; G has poles on the imaginary axis ({}), which the reference r does not excite: the \
+             regularisation gives them a path from w, so γ_opt is approached, not attained; the textbook \
+             alternative is to move each to −ε",
+            pole_list(&axis_poles)
+        ));
+    }
     Ok(MixedSensitivityController {
         g: Realization::of(&checked.g),
         ws: spec.ws.clone(),
@@ -151,16 +160,20 @@ fn mixed_part(
 
 /// What to do when `G` has poles on the imaginary axis and the synthesis fails.
 fn imaginary_axis_hint(poles: &[faer::c64]) -> String {
-    let list = poles
+    format!(
+        "G has poles on the imaginary axis ({}); the reference r does not excite them, so the \
+         assumptions on P21 (A4) or P12 (A3) fail there: move each to −ε (e.g. s + 1e-4 in place of s), \
+         as the textbook mixed-sensitivity examples do",
+        pole_list(poles)
+    )
+}
+
+fn pole_list(poles: &[faer::c64]) -> String {
+    poles
         .iter()
         .map(|p| format!("{:.3e}{:+.3e}i", p.re, p.im))
         .collect::<Vec<_>>()
-        .join(", ");
-    format!(
-        "G has poles on the imaginary axis ({list}); the reference r does not excite them, so the \
-         assumptions on P21 (A4) or P12 (A3) fail there: move each to −ε (e.g. s + 1e-4 in place of s), \
-         as the textbook mixed-sensitivity examples do"
-    )
+        .join(", ")
 }
 
 fn hinf_part(design: &Design, plant: &Partitioned) -> Result<HinfController, SynthError> {

@@ -211,10 +211,9 @@ impl Context {
              γ = {gamma:.6e} bounds the quadratic performance over the whole polytope, so the vertex's \
              ‖T_zw‖∞ is at most γ, and the scheduled loop between vertices is not an LTI system"
         ));
-        cl.analysis.weights = weights
-            .iter()
-            .flat_map(|w| self.entry_curves(w, &cl.omega))
-            .collect();
+        if !weights.is_empty() {
+            self.channels(&mut cl, &weights)?;
+        }
         Ok(cl.analysis)
     }
 
@@ -372,39 +371,27 @@ impl Context {
         cl.analysis.convention = "u∞ = K y, y = E + W_n n (positive feedback, as hinfsyn); margins of the \
                                   loop broken at u∞, L = −K P22 in negative feedback"
             .into();
+        self.channels(&mut cl, &weights)?;
+        Ok(cl.analysis)
+    }
+
+    /// The weighted channels of an MB-PD/H∞ or LPV/H∞ plant, whose outputs are
+    /// `[z_u (N); z_e (2N); y]` and inputs `[d (N); n (2N); u]` (`synth::mbpd_hinf`), with notes
+    /// on which of them set γ.
+    fn channels(&self, cl: &mut ClosedLoop, weights: &[DiagonalWeight]) -> Result<(), AnalysisError> {
+        let gamma = cl.analysis.gamma;
         let joints = cl.plant.ncon();
-        // Outputs [z_u (N); z_e (2N); y], inputs [d (N); n (2N); u∞] (synth::mbpd_hinf).
-        let outputs = [("z_u", "W_u u∞", 0, joints), ("z_e", "W_e E", joints, 2 * joints)];
+        let outputs = [("z_u", "W_u u", 0, joints), ("z_e", "W_e E", joints, 2 * joints)];
         let inputs = [("d", "W_d d", 0, joints), ("n", "W_n n", joints, 2 * joints)];
+        let at_peak = cl.analysis.closed_loop_peak.frequency;
         let mut functions = Vec::new();
+        let mut shares = Vec::new();
         for (z, z_text, z0, nz) in outputs {
             for (w, w_text, w0, nw) in inputs {
                 let channel =
                     sub_system(&cl.closed, z0, nz, w0, nw).map_err(self.numerical("a channel of T_zw"))?;
                 let name = format!("{z}<-{w}");
-                let mut view = self.function(
-                    &name,
-                    &format!("from {w_text} to {z_text}"),
-                    &channel,
-                    None,
-                    h.gamma,
-                    &cl.omega,
-                )?;
-                view.weighted_peak_over_gamma = Some(Peak {
-                    value: view.peak.value / h.gamma,
-                    frequency: view.peak.frequency,
-                });
-                view.bounds = vec![vec![h.gamma; cl.omega.len()]];
-                functions.push(view);
-            }
-        }
-        let at_peak = cl.analysis.closed_loop_peak.frequency;
-        let mut shares = Vec::new();
-        for (z, _, z0, nz) in outputs {
-            for (w, _, w0, nw) in inputs {
-                let channel =
-                    sub_system(&cl.closed, z0, nz, w0, nw).map_err(self.numerical("a channel of T_zw"))?;
-                let value = if at_peak.is_finite() {
+                let share = if at_peak.is_finite() {
                     channel
                         .sigma_max(at_peak)
                         .map_err(self.numerical("a channel at the peak"))?
@@ -412,27 +399,45 @@ impl Context {
                     lti::linalg::sigma_max(channel.d().as_ref())
                         .map_err(self.numerical("a channel's feedthrough"))?
                 };
-                shares.push(format!("{z}<-{w} {value:.4e}"));
+                shares.push((name.clone(), share));
+                let mut view = self.function(
+                    &name,
+                    &format!("from {w_text} to {z_text}"),
+                    &channel,
+                    None,
+                    gamma,
+                    &cl.omega,
+                )?;
+                view.weighted_peak_over_gamma = Some(Peak {
+                    value: view.peak.value / gamma,
+                    frequency: view.peak.frequency,
+                });
+                view.bounds = vec![vec![gamma; cl.omega.len()]];
+                functions.push(view);
             }
         }
+        let peak = cl.analysis.closed_loop_peak.value;
+        let listed: Vec<String> = shares.iter().map(|(n, v)| format!("{n} {v:.4e}")).collect();
+        let verdict = match shares.iter().max_by(|a, b| a.1.total_cmp(&b.1)) {
+            Some((name, value)) if *value >= 0.999 * peak => format!("the channel {name} alone sets γ"),
+            _ => "no channel alone reaches it: the channels together set γ".to_string(),
+        };
         cl.analysis.notes.push(format!(
-            "‖T_zw‖∞ = {:.4e} is reached at ω = {at_peak:.4e} rad/s, where the channels have σ̄ {}: \
-             the whole T_zw, not one channel alone, sets γ there",
-            cl.analysis.closed_loop_peak.value,
-            shares.join(", ")
+            "‖T_zw‖∞ = {peak:.4e} is reached at ω = {at_peak:.4e} rad/s, where the channels have σ̄ {}; {verdict}",
+            listed.join(", ")
         ));
         if let Some(binding) = functions
             .iter()
             .max_by(|a, b| a.peak.value.total_cmp(&b.peak.value))
         {
-            cl.analysis.notes.push(binding_note(binding, h.gamma, &weights));
+            cl.analysis.notes.push(binding_note(binding, gamma, weights));
         }
         cl.analysis.functions = functions;
         cl.analysis.weights = weights
             .iter()
             .flat_map(|w| self.entry_curves(w, &cl.omega))
             .collect();
-        Ok(cl.analysis)
+        Ok(())
     }
 }
 
