@@ -23,13 +23,16 @@ struct Panel {
     series: Vec<Series>,
 }
 
-const COLORS: [RGBColor; 6] = [
+/// The line colours of every figure (matplotlib's first eight).
+pub(crate) const COLORS: [RGBColor; 8] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
     RGBColor(148, 103, 189),
     RGBColor(255, 127, 14),
     RGBColor(23, 190, 207),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
 ];
 
 fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), SimError> {

@@ -8,17 +8,7 @@ use plotters::prelude::*;
 
 use super::Analysis;
 use crate::SimError;
-
-const COLORS: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(148, 103, 189),
-    RGBColor(255, 127, 14),
-    RGBColor(23, 190, 207),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-];
+use crate::plot::COLORS;
 
 /// Lowest magnitude drawn (dB): deeper notches are clipped so the scale stays readable.
 const FLOOR_DB: f64 = -200.0;
