@@ -274,11 +274,6 @@ fn check_file(file: &ControllerFile, label: &str) -> Analysis {
         let (Some(weight), Some(over)) = (weight, view.weighted_peak_over_gamma) else {
             continue;
         };
-        assert_eq!(
-            weight.size(),
-            view.bounds.len(),
-            "{what}: one bound per weight entry"
-        );
         assert!(
             over.value <= 1.0 + 1e-6,
             "{what}: ‖W X‖∞/γ = {:.9e} exceeds 1 for a certified design",
@@ -322,12 +317,20 @@ fn check_file(file: &ControllerFile, label: &str) -> Analysis {
             there / gamma,
             over.value
         );
-        // The bounds γ/|w_i(jω)| on the grid.
-        for (i, bound) in view.bounds.iter().enumerate() {
-            for (b, &w) in bound.iter().zip(analysis.omega()) {
-                let want = gamma / weight.entries()[i].response(C::new(0.0, w)).norm();
-                assert!((b - want).abs() <= 1e-12 * want, "{what}: bound {i} at ω = {w}");
-            }
+        // The bound γ / min_i |w_i(jω)| on the grid, the one ‖W X‖∞ ≤ γ implies for σ̄(X).
+        let bound = view.bound.as_ref().expect("a weighted function has a bound");
+        for (b, &w) in bound.iter().zip(analysis.omega()) {
+            let smallest = weight
+                .entries()
+                .iter()
+                .map(|e| e.response(C::new(0.0, w)).norm())
+                .fold(f64::INFINITY, f64::min);
+            let want = gamma / smallest;
+            assert!((b - want).abs() <= 1e-12 * want, "{what}: bound at ω = {w}");
+            assert!(
+                sigma_max(functions_at(w).get(name)) <= b * (1.0 + 1e-6),
+                "{what}: σ̄(X) above its implied bound at ω = {w}"
+            );
         }
     }
 

@@ -5,8 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use formats::ControllerFile;
-use lti::margins::{ClassicalMargins, DiskMargin};
-use sim::analysis::{Analysis, AnalysisOptions, LoopPoint, analyze, figures};
+use sim::analysis::{Analysis, AnalysisOptions, LoopPoint, analyze, figures, margin_text};
 
 /// Arguments of `analyze`.
 #[derive(clap::Args)]
@@ -28,7 +27,10 @@ pub struct Args {
     vertex: Option<usize>,
 }
 
-/// `LO,HI` with `0 < LO < HI`, both finite.
+/// Widest `--frequency-range`, in decades.
+const MAX_RANGE_DECADES: f64 = 24.0;
+
+/// `LO,HI` with `0 < LO < HI`, both finite, at most [`MAX_RANGE_DECADES`] apart.
 fn parse_range(text: &str) -> Result<(f64, f64), String> {
     let (lo, hi) = text
         .split_once(',')
@@ -42,6 +44,12 @@ fn parse_range(text: &str) -> Result<(f64, f64), String> {
     if !(lo > 0.0 && hi > lo && hi.is_finite()) {
         return Err(format!(
             "the range {lo},{hi} is invalid: it needs 0 < LO < HI, both finite (rad/s)"
+        ));
+    }
+    if hi.log10() - lo.log10() > MAX_RANGE_DECADES {
+        return Err(format!(
+            "the range {lo},{hi} spans {:.0} decades, more than {MAX_RANGE_DECADES}: narrow it",
+            hi.log10() - lo.log10()
         ));
     }
     Ok((lo, hi))
@@ -83,7 +91,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 
 /// Writes the figures into a temporary directory inside `out`, then moves them in place, so
 /// that a failure leaves no partial figure.
-pub fn write_figures(out: &Path, analysis: &Analysis) -> anyhow::Result<Vec<PathBuf>> {
+fn write_figures(out: &Path, analysis: &Analysis) -> anyhow::Result<Vec<PathBuf>> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let staging = tempfile::Builder::new()
         .prefix(".analysis-")
@@ -141,59 +149,16 @@ fn print_loop_point(p: &LoopPoint) {
             "margins      at {}, loop {}: {}; disk {}",
             p.name,
             m.channel,
-            classical_text(&m.classical),
-            disk_text(&m.disk)
+            margin_text::classical(&m.classical),
+            margin_text::disk(&m.disk)
         );
     }
     if let Some(multi) = &p.multiloop {
         println!(
             "margins      at {}, all loops at once: disk {} (μ bounds: α ≤ {:.6})",
             p.name,
-            disk_text(&multi.guaranteed),
+            margin_text::disk(&multi.guaranteed),
             multi.alpha_upper
         );
     }
-}
-
-fn classical_text(c: &ClassicalMargins) -> String {
-    let gm = c.gain_margin().map_or_else(
-        || "GM ∞".to_string(),
-        |g| {
-            format!(
-                "GM {:.4} ({:+.2} dB) at {:.4e} rad/s",
-                g.margin,
-                20.0 * g.margin.log10(),
-                g.frequency
-            )
-        },
-    );
-    let pm = c.phase_margin().map_or_else(
-        || "PM ∞ (|L| never crosses 1)".to_string(),
-        |p| format!("PM {:.2}° at {:.4e} rad/s", p.margin, p.frequency),
-    );
-    let stability = if c.closed_loop_stable {
-        ""
-    } else {
-        " (closed loop UNSTABLE)"
-    };
-    format!("{gm}, {pm}{stability}")
-}
-
-/// `α = …: gain ×[lo, hi] (dB), phase ±…° at ω`.
-pub fn disk_text(d: &DiskMargin) -> String {
-    let (lo, hi) = d.gain_interval_db();
-    let hi_text = if hi.is_finite() {
-        format!("{hi:+.2}")
-    } else {
-        "+∞".into()
-    };
-    let lo_text = if lo.is_finite() {
-        format!("{lo:+.2}")
-    } else {
-        "−∞".into()
-    };
-    format!(
-        "α = {:.4}: gain [{lo_text}, {hi_text}] dB, phase ±{:.2}° at ω = {:.4e} rad/s",
-        d.alpha, d.phase_margin_deg, d.frequency
-    )
 }

@@ -413,6 +413,11 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
                 None => println!("{name:<12} none (no such output)"),
             }
         }
+        if let Some(omega) = args.frequency {
+            for w in [&checked.ws, &checked.wu, &checked.wt].into_iter().flatten() {
+                println!("{:<12} |W| at {omega} rad/s {:?}", w.name(), w.gains_at(omega));
+            }
+        }
         return Ok(());
     }
     let (kind, physical, weights) = match &design.file.plant {

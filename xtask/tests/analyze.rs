@@ -86,7 +86,8 @@ fn the_mixed_sensitivity_example_end_to_end() {
         "σ̄(S)",
         "σ̄(KS)",
         "σ̄(T)",
-        "γ/|W| for S",
+        "γ/|W_S|",
+        "γ/|W_U|",
         "ω (rad/s)",
         "magnitude (dB)",
     ] {
@@ -128,6 +129,7 @@ fn bad_options_are_refused_with_their_name() {
         ("1", "LO,HI"),
         ("a,2", "not a number"),
         ("1,inf", "finite"),
+        ("1e-300,1e300", "decades"),
     ] {
         let out = run(
             &[
@@ -223,4 +225,21 @@ fn mixed_sensitivity_design_errors_name_the_field_and_the_way_out() {
         "{}",
         stdout(&out)
     );
+    // A state-space G with an unstable mode the control cannot reach: A1, named, no file.
+    std::fs::remove_file(dir.path().join("mixsyn_example.controller.ron")).unwrap();
+    let hidden = replace_once(
+        MIXSYN,
+        "g: Transfer([[Rational(gain: 200.0, num: [1.0], den: [0.025, 1.0025, 10.1, 1.0])]])",
+        "g: StateSpace(a: [[-1.0, 0.0], [0.0, 1.0]], b: [[1.0], [0.0]], c: [[1.0, 1.0]], d: [[0.0]])",
+    );
+    let out = synth(dir.path(), &hidden);
+    assert_eq!(out.status.code(), Some(1));
+    for needle in ["field `plant.g`", "λ = 1.000000e0", "assumption A1 fails"] {
+        assert!(
+            stderr(&out).contains(needle),
+            "lacks {needle:?}: {}",
+            stderr(&out)
+        );
+    }
+    assert!(!dir.path().join("mixsyn_example.controller.ron").exists());
 }

@@ -28,6 +28,9 @@ use crate::weights::{DiagonalWeight, WeightBlock};
 
 /// Largest number of entries of a transfer matrix `G`.
 pub const MAX_TRANSFER_ENTRIES: usize = 4096;
+/// Largest number of states of `G` as given (a transfer matrix: the sum of its entries'
+/// orders), before the minimal realisation (whose cost grows as the fourth power).
+pub const MAX_PLANT_STATES: usize = 400;
 
 /// The plant `G` of a mixed-sensitivity design: no partition, all inputs are controls and all
 /// outputs are measured.
@@ -146,9 +149,31 @@ impl MixedSensitivitySpec {
             message,
         };
         let given = self.g.realize().map_err(|message| invalid("g", message))?;
+        if given.nstates() > MAX_PLANT_STATES {
+            return Err(invalid(
+                "g",
+                format!(
+                    "G's realisation has {} states, more than the limit of {MAX_PLANT_STATES}: reduce the model first",
+                    given.nstates()
+                ),
+            ));
+        }
         let reduced = minimal_realization(&given, MinrealOptions::default())
             .map_err(|e| invalid("g", format!("minimal realisation failed: {e}")))?;
         let g = reduced.sys;
+        if let SystemSpec::StateSpace(_) = self.g
+            && let Some(mode) = hidden_unstable_mode(&given, &g)
+        {
+            return Err(invalid(
+                "g",
+                format!(
+                    "G has the mode λ = {:.6e}{:+.6e}i with Re λ ≥ 0 that is uncontrollable from u or unobservable \
+                     from y: no controller u = K e can stabilise it (assumption A1 fails); remove it from the \
+                     model, or make it reachable and visible",
+                    mode.re, mode.im
+                ),
+            ));
+        }
         let (ny, nu) = (g.noutputs(), g.ninputs());
         if ny == 0 || nu == 0 {
             return Err(invalid(
@@ -236,4 +261,21 @@ fn realize_transfer(rows: &[Vec<TransferEntry>]) -> Result<StateSpace, String> {
     let sum = Matrix::from_fn(ny, ny * nu, |i, k| if k / nu == i { 1.0 } else { 0.0 });
     let inner = series(&StateSpace::gain(fan_out), &entries).map_err(|e| e.to_string())?;
     series(&inner, &StateSpace::gain(sum)).map_err(|e| e.to_string())
+}
+
+/// A pole of the given realisation with `Re ≥ 0` that the minimal one has lost (matched as
+/// multisets, within 1e-6 relative).
+fn hidden_unstable_mode(given: &StateSpace, minimal: &StateSpace) -> Option<faer::c64> {
+    let mut kept = minimal.poles().unwrap_or_default();
+    for p in given.poles().unwrap_or_default() {
+        let tol = 1e-6 * p.norm().max(1.0);
+        match kept.iter().position(|q| (q - p).norm() <= tol) {
+            Some(i) => {
+                kept.swap_remove(i);
+            }
+            None if p.re >= -1e-9 * p.norm().max(1.0) => return Some(p),
+            None => {}
+        }
+    }
+    None
 }

@@ -14,6 +14,8 @@ use crate::{LtiError, StateSpace};
 pub const POINTS_PER_DECADE: usize = 40;
 /// Damping ratio below which a pole gets extra points around its natural frequency.
 pub const LIGHT_DAMPING: f64 = 0.3;
+/// Widest grid, in decades: a wider range keeps its lower end and is cut to this width.
+pub const MAX_DECADES: f64 = 30.0;
 /// Extra points placed on each side of a lightly damped pole or a peak.
 const EXTRA_POINTS: usize = 12;
 
@@ -37,7 +39,8 @@ pub fn dynamics_range(systems: &[&StateSpace]) -> Result<(f64, f64), LtiError> {
     Ok((lo / 10.0, hi * 10.0))
 }
 
-/// A sorted logarithmic grid over `range` (or [`dynamics_range`] of `systems`) with
+/// A sorted logarithmic grid over `range` (or [`dynamics_range`] of `systems`, at most
+/// [`MAX_DECADES`] wide) with
 /// [`POINTS_PER_DECADE`] points per decade, plus points clustered around the natural
 /// frequency `ω_n` of every pole with damping below [`LIGHT_DAMPING`]: at `ω_n (1 ± t ζ)` for
 /// `t` up to 4 (the half-power band of a resonance is `ω_n (1 ± ζ)`).
@@ -46,7 +49,9 @@ pub fn adaptive_grid(systems: &[&StateSpace], range: Option<(f64, f64)>) -> Resu
         Some(r) => r,
         None => dynamics_range(systems)?,
     };
-    let decades = (hi / lo).log10().max(0.0);
+    let lo = if lo > 0.0 && lo.is_finite() { lo } else { 1e-12 };
+    let decades = (hi.min(f64::MAX).log10() - lo.log10()).clamp(0.0, MAX_DECADES);
+    let hi = lo * 10f64.powf(decades);
     let count = ((decades * POINTS_PER_DECADE as f64).ceil() as usize).max(2);
     let mut grid: Vec<f64> = (0..=count)
         .map(|k| lo * 10f64.powf(decades * k as f64 / count as f64))

@@ -57,6 +57,29 @@ impl StateSpace {
         )
     }
 
+    /// The channel from inputs `w0 … w0 + nw` to outputs `z0 … z0 + nz`, with all the states.
+    ///
+    /// **Errors.** [`LtiError::Incompatible`] when the ranges exceed the system's signals.
+    pub fn channel(&self, z0: usize, nz: usize, w0: usize, nw: usize) -> Result<Self, LtiError> {
+        if z0 + nz > self.noutputs() || w0 + nw > self.ninputs() {
+            return Err(LtiError::Incompatible {
+                what: format!(
+                    "channel: outputs {z0}..{} and inputs {w0}..{} of a system with {} outputs and {} inputs",
+                    z0 + nz,
+                    w0 + nw,
+                    self.noutputs(),
+                    self.ninputs()
+                ),
+            });
+        }
+        Self::new(
+            self.a.clone(),
+            self.b.as_ref().subcols(w0, nw).to_owned(),
+            self.c.as_ref().subrows(z0, nz).to_owned(),
+            self.d.as_ref().submatrix(z0, w0, nz, nw).to_owned(),
+        )
+    }
+
     /// State matrix `A`.
     pub fn a(&self) -> &Matrix {
         &self.a

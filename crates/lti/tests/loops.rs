@@ -176,6 +176,37 @@ fn loop_functions_match_frequency_domain_algebra() {
     );
 }
 
+/// An unstable plant stabilised by an unstable controller: G = 1/(s − 1), K = 3 (s + 1)/(s − 0.5),
+/// closed-loop characteristic polynomial (s − 1)(s − 0.5) + 3 (s + 1) = s² + 1.5 s + 3.5. Every
+/// loop function is then stable, with the two closed-loop modes only: a realisation that
+/// repeated K's or G's states (K S_o in series) would carry an unstable hidden mode.
+#[test]
+fn loop_functions_of_an_unstable_controller_are_stable() {
+    let g = StateSpace::from_rows(&[vec![1.0]], &[vec![1.0]], &[vec![1.0]], &[vec![0.0]]).unwrap();
+    // 3 (s + 1)/(s − 0.5) = 3 + 4.5/(s − 0.5).
+    let k = StateSpace::from_rows(&[vec![0.5]], &[vec![1.0]], &[vec![4.5]], &[vec![3.0]]).unwrap();
+    let l = LoopSensitivities::new(&g, &k).unwrap();
+    for (name, f) in [
+        ("So", &l.so),
+        ("To", &l.to),
+        ("Si", &l.si),
+        ("Ti", &l.ti),
+        ("CSo", &l.cso),
+        ("PSi", &l.psi),
+    ] {
+        assert_eq!(f.nstates(), 2, "{name} has the closed loop's two states");
+        assert!(f.is_stable().unwrap(), "{name} is stable");
+        let norm = lti::hinf_norm(f, Default::default()).unwrap();
+        assert!(norm.value.is_finite(), "{name}: ‖·‖∞ {}", norm.value);
+        let mut poles: Vec<f64> = f.poles().unwrap().iter().map(|p| p.re).collect();
+        poles.sort_by(f64::total_cmp);
+        assert!(
+            (poles[0] + 0.75).abs() < 1e-12 && (poles[1] + 0.75).abs() < 1e-12,
+            "{name}: poles {poles:?}"
+        );
+    }
+}
+
 #[test]
 fn loop_functions_reject_a_controller_of_the_wrong_size() {
     let mut rng = ChaCha8Rng::seed_from_u64(22);

@@ -5,14 +5,6 @@ use thiserror::Error;
 /// Errors of the simulator and the study.
 #[derive(Debug, Error)]
 pub enum SimError {
-    /// The frequency-domain analysis of a controller in the report failed.
-    #[error("the frequency-domain analysis of {name} failed: {message}")]
-    Analysis {
-        /// The controller.
-        name: String,
-        /// Why, with its causes.
-        message: String,
-    },
     /// A file or directory cannot be read or written.
     #[error("{}", path.display())]
     Io {

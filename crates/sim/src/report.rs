@@ -13,13 +13,13 @@ use std::io::{BufWriter, Write as _};
 use std::path::{Path, PathBuf};
 
 use crate::SimError;
-use crate::analysis::{self, Analysis, AnalysisError, AnalysisOptions};
+use crate::analysis::{self, AnalysisError, AnalysisOptions};
 use crate::error::io;
 use crate::plot;
 use crate::study::{ControllerOutcome, Study};
 
 pub mod describe;
-mod frequency;
+pub mod frequency;
 pub mod ranking;
 mod tables;
 
@@ -253,9 +253,9 @@ fn lpv_text(study: &Study, facts: &[DesignFacts]) -> String {
 }
 
 /// The text of `report.md`; the prose about the designs comes from their design and
-/// controller files. `analyses` are the frequency-domain views of the H∞ designs with the
-/// file names of their figures (empty: no such section).
-pub fn markdown(study: &Study, analyses: &[(Analysis, Vec<String>)]) -> String {
+/// controller files. `frequency` are the frequency-domain sections of the H∞ designs (empty:
+/// none).
+pub fn markdown(study: &Study, frequency: &[frequency::Section]) -> String {
     let facts: Vec<_> = study
         .outcomes
         .iter()
@@ -280,7 +280,7 @@ pub fn markdown(study: &Study, analyses: &[(Analysis, Vec<String>)]) -> String {
     s.push_str("\n## Ranking: requirements, Pareto front, weighted score\n\n");
     s.push_str(&ranking_text(study));
     s.push_str(&lpv_text(study, &facts));
-    s.push_str(&frequency::sections(analyses));
+    s.push_str(&frequency::sections(frequency));
     s.push_str("\n## Metrics per joint\n\n");
     s.push_str(&metrics_table(study));
     if let Some(mc) = monte_carlo_table(study) {
@@ -327,28 +327,29 @@ pub fn write_csv(path: &Path, record: &crate::record::Record) -> Result<(), SimE
     out.flush().map_err(io(path))
 }
 
-/// The frequency-domain views of every design with an H∞ part (vertex 0 for LPV/H∞), with
-/// their figures written into `dir`.
-fn frequency_views(study: &Study, dir: &Path) -> Result<Vec<(Analysis, Vec<String>)>, SimError> {
-    let mut views = Vec::new();
+/// The frequency-domain sections of every design with an H∞ part (vertex 0 for LPV/H∞), with
+/// their figures written into `dir`. An analysis that fails becomes a section that says why.
+fn frequency_views(study: &Study, dir: &Path) -> Result<Vec<frequency::Section>, SimError> {
+    let mut sections = Vec::new();
     for o in &study.outcomes {
         let analysis = match analysis::analyze(&o.controller.file, AnalysisOptions::default()) {
             Ok(a) => a,
             Err(AnalysisError::NoHinfPart { .. }) => continue,
             Err(e) => {
-                return Err(SimError::Analysis {
+                sections.push(frequency::Section::Failed {
                     name: o.controller.name.clone(),
                     message: formats::error_chain(&e),
                 });
+                continue;
             }
         };
         let names = analysis::figures::write(dir, &analysis)?
             .iter()
             .filter_map(|p| p.file_name().and_then(|n| n.to_str()).map(str::to_string))
             .collect();
-        views.push((analysis, names));
+        sections.push(frequency::Section::View(Box::new(analysis), names));
     }
-    Ok(views)
+    Ok(sections)
 }
 
 /// Writes `reports/<run>/` for `study` and returns its path.

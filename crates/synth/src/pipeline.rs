@@ -143,9 +143,9 @@ fn mixed_part(
     let axis_poles = checked.imaginary_axis_poles();
     if !axis_poles.is_empty() && hinf.certificate.method != formats::HinfMethod::Riccati {
         hinf.certificate.method_reason.push_str(&format!(
-            "; G has poles on the imaginary axis ({}), which the reference r does not excite: the \
-             regularisation gives them a path from w, so γ_opt is approached, not attained; the textbook \
-             alternative is to move each to −ε",
+            "; G has poles on the imaginary axis ({}), which make A3 or A4 fail (r does not excite them, \
+             or no weighted output sees them): the regularisation gives them a path, so γ_opt is approached, \
+             not attained; the textbook alternative is to move each to −ε",
             pole_list(&axis_poles)
         ));
     }
@@ -161,9 +161,9 @@ fn mixed_part(
 /// What to do when `G` has poles on the imaginary axis and the synthesis fails.
 fn imaginary_axis_hint(poles: &[faer::c64]) -> String {
     format!(
-        "G has poles on the imaginary axis ({}); the reference r does not excite them, so the \
-         assumptions on P21 (A4) or P12 (A3) fail there: move each to −ε (e.g. s + 1e-4 in place of s), \
-         as the textbook mixed-sensitivity examples do",
+        "G has poles on the imaginary axis ({}); the reference r does not excite them, or no \
+         weighted output sees them, so the assumptions on P21 (A4) or P12 (A3) fail there: move each to \
+         −ε (e.g. s + 1e-4 in place of s), as the textbook mixed-sensitivity examples do",
         pole_list(poles)
     )
 }

@@ -9,6 +9,7 @@ use lti::frequency::{adaptive_grid, sigma};
 use lti::interconnect::{lft_lower, series};
 use lti::loops::LoopSensitivities;
 use lti::margins::{loop_at_a_time, multiloop_disk_margin};
+use lti::mixsyn::{MixedWeights, augmented_plant};
 use lti::{HinfNormOptions, LtiError, Partitioned, StateSpace, hinf_norm};
 
 use super::{Analysis, AnalysisError, AnalysisOptions, FunctionView, LoopPoint, Peak, WeightCurve};
@@ -159,7 +160,7 @@ impl Context {
 
     /// Margins of `u = K y` broken at `u`: with `G = −P22` the loop is the negative-feedback
     /// `u = K e`, `e = −y`, so the input loop is `L_i = −K P22`.
-    fn margins_at_u(&self, loop_: &mut ClosedLoop) -> Result<(), AnalysisError> {
+    fn margins_at_u(&self, loop_: &mut ClosedLoop, point: &str) -> Result<(), AnalysisError> {
         let blocks = loop_.plant.blocks();
         let minus_p22 = StateSpace::new(blocks.a.clone(), blocks.b2.clone(), -&blocks.c2, -&blocks.d22)
             .map_err(self.numerical("−P22"))?;
@@ -169,7 +170,7 @@ impl Context {
             "u = K y (positive feedback, as hinfsyn); margins of the loop broken at u, \
                                      L = −K P22 in negative feedback"
                 .into();
-        loop_.analysis.margins = vec![self.loop_point("plant input u", &loops.input_loop)?];
+        loop_.analysis.margins = vec![self.loop_point(point, &loops.input_loop)?];
         Ok(())
     }
 
@@ -189,7 +190,7 @@ impl Context {
 
     fn generalized(&self, kind: &'static str, h: &HinfController) -> Result<Analysis, AnalysisError> {
         let mut cl = self.closed_loop(kind, h.gamma, &h.plant, &h.controller, &[])?;
-        self.margins_at_u(&mut cl)?;
+        self.margins_at_u(&mut cl, "the control input u")?;
         Ok(cl.analysis)
     }
 
@@ -203,7 +204,7 @@ impl Context {
         weights: Vec<DiagonalWeight>,
     ) -> Result<Analysis, AnalysisError> {
         let mut cl = self.closed_loop(kind, gamma, plant, controller, &[])?;
-        self.margins_at_u(&mut cl)?;
+        self.margins_at_u(&mut cl, "the controller output u")?;
         let k = self.options.vertex;
         cl.analysis.vertex = Some(k);
         cl.analysis.notes.push(format!(
@@ -226,6 +227,18 @@ impl Context {
                 .transpose()
         };
         let (ws, wu, wt) = (check("W_S", &m.ws)?, check("W_U", &m.wu)?, check("W_T", &m.wt)?);
+        let rebuilt = augmented_plant(
+            &g,
+            MixedWeights {
+                ws: ws.as_ref().map(DiagonalWeight::realization),
+                wu: wu.as_ref().map(DiagonalWeight::realization),
+                wt: wt.as_ref().map(DiagonalWeight::realization),
+            },
+        )
+        .map_err(|e| self.damaged(format!("its G and weights do not fit together: {e}")))?;
+        if !same_system(rebuilt.sys(), self.plant(&m.hinf.plant)?.sys()) {
+            return Err(self.damaged("its G and weights do not give its generalized plant".into()));
+        }
         let weights: Vec<&DiagonalWeight> = [&ws, &wu, &wt].into_iter().flatten().collect();
         let mut extra = vec![&g];
         extra.extend(weights.iter().map(|w| w.realization()));
@@ -284,13 +297,13 @@ impl Context {
                                   L_i = K G at the plant input"
             .into();
         cl.analysis.margins = vec![
-            self.loop_point("plant input u", &loops.input_loop)?,
-            self.loop_point("plant output y", &loops.output_loop)?,
+            self.loop_point("the plant input u", &loops.input_loop)?,
+            self.loop_point("the plant output y", &loops.output_loop)?,
         ];
         Ok(cl.analysis)
     }
 
-    /// One function `X` of the specification view, with its weight's bounds γ/|w_i|.
+    /// One function `X` of the specification view, with the bound γ σ̄(W⁻¹) its weight implies.
     fn function(
         &self,
         name: &str,
@@ -311,9 +324,10 @@ impl Context {
             }
             None => None,
         };
-        let bounds = weight.map_or_else(Vec::new, |w| {
-            (0..w.size())
-                .map(|i| omega.iter().map(|&om| gamma / w.gains_at(om)[i]).collect())
+        let bound = weight.map(|w| {
+            omega
+                .iter()
+                .map(|&om| gamma / w.gains_at(om).into_iter().fold(f64::INFINITY, f64::min))
                 .collect()
         });
         Ok(FunctionView {
@@ -322,7 +336,7 @@ impl Context {
             peak: self.peak(&format!("‖{name}‖∞"), x)?,
             weighted_peak_over_gamma,
             curve: self.curve(name, x, omega)?,
-            bounds,
+            bound,
         })
     }
 
@@ -367,7 +381,7 @@ impl Context {
         let realizations: Vec<&StateSpace> = weights.iter().map(DiagonalWeight::realization).collect();
         let h = &m.hinf;
         let mut cl = self.closed_loop(kind, h.gamma, &h.plant, &h.controller, &realizations)?;
-        self.margins_at_u(&mut cl)?;
+        self.margins_at_u(&mut cl, "the controller output u∞")?;
         cl.analysis.convention = "u∞ = K y, y = E + W_n n (positive feedback, as hinfsyn); margins of the \
                                   loop broken at u∞, L = −K P22 in negative feedback"
             .into();
@@ -388,8 +402,10 @@ impl Context {
         let mut shares = Vec::new();
         for (z, z_text, z0, nz) in outputs {
             for (w, w_text, w0, nw) in inputs {
-                let channel =
-                    sub_system(&cl.closed, z0, nz, w0, nw).map_err(self.numerical("a channel of T_zw"))?;
+                let channel = cl
+                    .closed
+                    .channel(z0, nz, w0, nw)
+                    .map_err(self.numerical("a channel of T_zw"))?;
                 let name = format!("{z}<-{w}");
                 let share = if at_peak.is_finite() {
                     channel
@@ -412,7 +428,7 @@ impl Context {
                     value: view.peak.value / gamma,
                     frequency: view.peak.frequency,
                 });
-                view.bounds = vec![vec![gamma; cl.omega.len()]];
+                view.bound = Some(vec![gamma; cl.omega.len()]);
                 functions.push(view);
             }
         }
@@ -445,16 +461,18 @@ impl Context {
 /// there is the peak divided by their product.
 fn binding_note(binding: &FunctionView, gamma: f64, weights: &[DiagonalWeight]) -> String {
     let w = binding.peak.frequency;
+    // The largest entry of each weight: the gain the channel's worst direction can see.
     let gain = |name: &str| {
         weights
             .iter()
             .find(|d| d.name() == name)
             .map(|d| {
-                if w.is_finite() {
-                    d.gains_at(w)[0]
+                let gains = if w.is_finite() {
+                    d.gains_at(w)
                 } else {
-                    d.high_frequency_gains()[0]
-                }
+                    d.high_frequency_gains()
+                };
+                gains.into_iter().fold(0.0, f64::max)
             })
             .unwrap_or(f64::NAN)
     };
@@ -465,26 +483,31 @@ fn binding_note(binding: &FunctionView, gamma: f64, weights: &[DiagonalWeight]) 
         _ => ("W_e", "W_n"),
     };
     let (gz, gw) = (gain(z_weight), gain(w_weight));
+    let unweighted = binding.peak.value / (gz * gw);
+    let reading = if unweighted <= 10.0 {
+        "γ is of the order of the weights' gains, not the sign of a poor loop"
+    } else {
+        "the loop itself amplifies this channel beyond the weights' gains"
+    };
     format!(
         "the largest single channel is {} ({}): its peak {:.4e} is {:.4} γ, at ω = {:.4e} rad/s, where \
-         |{z_weight}| = {gz:.4e} and |{w_weight}| = {gw:.4e}; their product {:.3e} multiplies an unweighted \
-         transfer of only {:.4e}: γ is of the order of the weights' gains, not of a poor loop",
+         max |{z_weight}| = {gz:.4e} and max |{w_weight}| = {gw:.4e}; their product {:.3e} multiplies an \
+         unweighted transfer of at least {unweighted:.4e}: {reading}",
         binding.name,
         binding.description,
         binding.peak.value,
         binding.peak.value / gamma,
         w,
         gz * gw,
-        binding.peak.value / (gz * gw),
     )
 }
 
-/// The sub-system from inputs `w0 … w0 + nw` to outputs `z0 … z0 + nz`.
-fn sub_system(g: &StateSpace, z0: usize, nz: usize, w0: usize, nw: usize) -> Result<StateSpace, LtiError> {
-    StateSpace::new(
-        g.a().clone(),
-        g.b().as_ref().subcols(w0, nw).to_owned(),
-        g.c().as_ref().subrows(z0, nz).to_owned(),
-        g.d().as_ref().submatrix(z0, w0, nz, nw).to_owned(),
-    )
+/// Whether two realizations hold the same matrices, to rounding (1e-9 of each matrix's size).
+fn same_system(a: &StateSpace, b: &StateSpace) -> bool {
+    let close = |x: &lti::Matrix, y: &lti::Matrix| {
+        x.nrows() == y.nrows()
+            && x.ncols() == y.ncols()
+            && lti::linalg::norm_fro((x - y).as_ref()) <= 1e-9 * lti::linalg::norm_fro(x.as_ref()).max(1.0)
+    };
+    close(a.a(), b.a()) && close(a.b(), b.b()) && close(a.c(), b.c()) && close(a.d(), b.d())
 }

@@ -93,7 +93,8 @@ pub fn write(dir: &Path, a: &Analysis) -> Result<Vec<PathBuf>, SimError> {
     written.push(path);
 
     if !a.functions.is_empty() {
-        // Mixed sensitivity: S, KS, T, each with its own bound γ/|W|. Weighted channels (MB-PD/H∞)
+        // Mixed sensitivity: S, KS, T, each with the bound γ σ̄(W⁻¹) that ‖W X‖∞ ≤ γ implies,
+        // labelled γ/|W| (it is γ/min_i |w_i| for a diagonal weight). Weighted channels (MB-PD/H∞)
         // share one bound, γ. The bounds are drawn over the curves, so one a curve touches stays
         // visible.
         let mixed = a.kind == "mixed_sensitivity";
@@ -115,14 +116,16 @@ pub fn write(dir: &Path, a: &Analysis) -> Result<Vec<PathBuf>, SimError> {
                 2,
                 false,
             ));
-            if mixed {
-                for (k, bound) in f.bounds.iter().enumerate() {
-                    let label = (k == 0).then(|| format!("γ/|W| for {}", f.name));
-                    bounds.push(line(label, omega, bound, color, 2, true));
-                }
+            if mixed && let Some(bound) = &f.bound {
+                let weight = match f.name.as_str() {
+                    "S" => "W_S",
+                    "KS" => "W_U",
+                    _ => "W_T",
+                };
+                bounds.push(line(Some(format!("γ/|{weight}|")), omega, bound, color, 2, true));
             }
         }
-        if !mixed && let Some(bound) = shown.iter().find_map(|f| f.bounds.first()) {
+        if !mixed && let Some(bound) = shown.iter().find_map(|f| f.bound.as_ref()) {
             bounds.push(line(
                 Some(format!("γ = {:.4e}", a.gamma)),
                 omega,

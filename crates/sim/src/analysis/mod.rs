@@ -19,6 +19,7 @@
 mod build;
 pub mod figures;
 mod json;
+pub mod margin_text;
 
 use lti::frequency::SigmaCurves;
 use lti::margins::{LoopMargins, MultiloopDiskMargin};
@@ -60,7 +61,10 @@ pub enum AnalysisError {
         count: usize,
     },
     /// A stored matrix or weight does not rebuild (a damaged file).
-    #[error("{name}: {what}")]
+    #[error(
+        "{name}: {what}: the file is damaged or was edited by hand; synthesise it again \
+         (`cargo xtask synth DESIGN.ron`)"
+    )]
     Damaged {
         /// The controller's name.
         name: String,
@@ -103,9 +107,10 @@ pub struct FunctionView {
     pub weighted_peak_over_gamma: Option<Peak>,
     /// `σ̄(X(jω))` on the grid.
     pub curve: Vec<f64>,
-    /// The bound γ/|w_i(jω)| of each weight entry on the grid (empty when unweighted; one
-    /// constant line γ for a channel that is already weighted).
-    pub bounds: Vec<Vec<f64>>,
+    /// The bound on `σ̄(X(jω))` that `‖W X‖∞ ≤ γ` implies, `γ σ̄(W(jω)⁻¹) = γ / min_i |w_i(jω)|`
+    /// for a diagonal W (`γ/|w|` for a repeated weight), on the grid; the constant γ for a
+    /// channel that is already weighted; `None` when unweighted.
+    pub bound: Option<Vec<f64>>,
 }
 
 /// The magnitude of one weight entry.

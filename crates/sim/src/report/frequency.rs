@@ -3,33 +3,37 @@
 
 use std::fmt::Write as _;
 
-use lti::margins::DiskMargin;
-
 use crate::analysis::Analysis;
+use crate::analysis::margin_text;
 
-fn disk_text(d: &DiskMargin) -> String {
-    let (lo, hi) = d.gain_interval_db();
-    let bound = |x: f64| {
-        if x.is_finite() {
-            format!("{x:+.2}")
-        } else {
-            "∞".into()
-        }
-    };
-    format!(
-        "α = {:.4} (gain {} to {} dB, phase ±{:.1}°, at {:.3e} rad/s)",
-        d.alpha,
-        bound(lo),
-        bound(hi),
-        d.phase_margin_deg,
-        d.frequency
-    )
+/// The frequency-domain section of one H∞ design.
+#[derive(Debug, Clone)]
+pub enum Section {
+    /// The views, with the file names of their figures beside `report.md`.
+    View(Box<Analysis>, Vec<String>),
+    /// The analysis failed: the design's name and why (the rest of the report stands).
+    Failed {
+        /// The controller's name.
+        name: String,
+        /// Why, with its causes.
+        message: String,
+    },
 }
 
-/// One section per analysis; `figures` are the file names written beside `report.md`.
-pub fn sections(analyses: &[(Analysis, Vec<String>)]) -> String {
+/// One section per H∞ design.
+pub fn sections(sections: &[Section]) -> String {
     let mut s = String::new();
-    for (a, figures) in analyses {
+    for section in sections {
+        let (a, figures) = match section {
+            Section::View(a, figures) => (a, figures),
+            Section::Failed { name, message } => {
+                let _ = writeln!(
+                    s,
+                    "\n## Frequency domain: {name}\n\nThe analysis failed: {message}."
+                );
+                continue;
+            }
+        };
         let _ = writeln!(s, "\n## Frequency domain: {} ({})\n", a.name, a.kind);
         if let Some(spec) = figures.iter().find(|f| f.ends_with("_specification.svg")) {
             let _ = writeln!(s, "![specification of {}]({spec})\n", a.name);
@@ -54,31 +58,21 @@ pub fn sections(analyses: &[(Analysis, Vec<String>)]) -> String {
         let _ = writeln!(s, "- Loop: {}.", a.convention);
         for point in &a.margins {
             for m in &point.loop_at_a_time {
-                let gm = m.classical.gain_margin().map_or("∞".to_string(), |g| {
-                    format!(
-                        "{:.3} ({:+.2} dB) at {:.3e} rad/s",
-                        g.margin,
-                        20.0 * g.margin.log10(),
-                        g.frequency
-                    )
-                });
-                let pm = m.classical.phase_margin().map_or("∞".to_string(), |p| {
-                    format!("{:.2}° at {:.3e} rad/s", p.margin, p.frequency)
-                });
                 let _ = writeln!(
                     s,
-                    "- Margins at the {}, loop {} (the others closed): gain margin {gm}, phase margin {pm}; disk {}.",
+                    "- Margins at {}, loop {} (the others closed): {}; disk {}.",
                     point.name,
                     m.channel,
-                    disk_text(&m.disk)
+                    margin_text::classical(&m.classical),
+                    margin_text::disk(&m.disk)
                 );
             }
             if let Some(multi) = &point.multiloop {
                 let _ = writeln!(
                     s,
-                    "- Simultaneous disk margin at the {} (all loops at once): {}; μ bounds give α ≤ {:.4}.",
+                    "- Simultaneous disk margin at {} (all loops at once): {}; μ bounds give α ≤ {:.4}.",
                     point.name,
-                    disk_text(&multi.guaranteed),
+                    margin_text::disk(&multi.guaranteed),
                     multi.alpha_upper
                 );
             }
