@@ -28,6 +28,10 @@ pub enum HinfError {
         gamma_max: f64,
         /// Why it failed.
         reason: String,
+        /// The search rose through its whole upward span (no `gamma_range` given) without a
+        /// level that passed: a stabilisable and detectable plant has a finite γ (the H2
+        /// controller's), so this is the method failing numerically, not an infeasible problem.
+        exhausted: bool,
     },
     /// The γ range given is empty or invalid.
     #[error("gamma_range ({lo:.3e}, {hi:.3e}) is invalid: it must satisfy 0 < lo < hi and be finite")]

@@ -428,6 +428,7 @@ fn synthesize_whole(p: &Prepared<'_>, options: &HinfOptions) -> Result<HinfDesig
         Err(reason) => Err(HinfError::Infeasible {
             gamma_max: steps.iter().map(|s| s.gamma).fold(0.0, f64::max),
             reason,
+            exhausted: true,
         }),
     }
 }

@@ -195,6 +195,7 @@ pub(super) fn synthesize(
         return Err(HinfError::Infeasible {
             gamma_max: steps.iter().map(|s| s.gamma).fold(0.0, f64::max),
             reason: format!("the regularised problem could not be solved ({last_error})"),
+            exhausted: true,
         });
     };
     let (gamma_lower, gamma_lower_reason) = d11_bound(&p);

@@ -50,7 +50,8 @@ pub const LMI_FALLBACK_MAX_STATES: usize = 12;
 
 /// What `Auto` tries after `method` failed with `error` on a plant of `nstates` states, if
 /// anything: the regularisation after Riccati when A3 or A4 fails (the ε-terms on the
-/// states restore them), the LMIs after the regularisation (up to
+/// states restore them), the LMIs after the regularisation, and after a Riccati search that
+/// found no feasible level in its whole upward span although A1 holds (both up to
 /// [`LMI_FALLBACK_MAX_STATES`] states). A1 and input errors end the search: no method works
 /// around them.
 pub fn fallback(method: HinfMethod, error: &HinfError, nstates: usize) -> Option<HinfMethod> {
@@ -72,6 +73,12 @@ pub fn fallback(method: HinfMethod, error: &HinfError, nstates: usize) -> Option
             ) =>
         {
             Some(HinfMethod::Regularized)
+        }
+        HinfMethod::Riccati
+            if nstates <= LMI_FALLBACK_MAX_STATES
+                && matches!(error, HinfError::Infeasible { exhausted: true, .. }) =>
+        {
+            Some(HinfMethod::Lmi)
         }
         HinfMethod::Regularized if nstates <= LMI_FALLBACK_MAX_STATES => Some(HinfMethod::Lmi),
         _ => None,

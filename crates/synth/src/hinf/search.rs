@@ -71,6 +71,7 @@ pub(super) fn search_gamma_opt(
         return Err(HinfError::Infeasible {
             gamma_max: start,
             reason: format!("γ is not above the lower bound {:.3e} ({})", lower.0, lower.1),
+            exhausted: false,
         });
     }
     let mut bracket = Bracket::new(
@@ -126,6 +127,7 @@ pub(super) fn search_gamma_opt(
                     return Err(HinfError::Infeasible {
                         gamma_max: highest,
                         reason: why,
+                        exhausted: false,
                     });
                 }
                 return Ok(Err(format!(
