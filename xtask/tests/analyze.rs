@@ -189,6 +189,14 @@ fn mixed_sensitivity_design_errors_name_the_field_and_the_way_out() {
         "{}",
         stderr(&out)
     );
+    let only_wu = replace_once(
+        MIXSYN,
+        "ws: Repeat(size: 1, weight: Rational(gain: 1.0, num: [0.6666666666666666, 10.0], den: [1.0, 0.001])),",
+        "",
+    );
+    let out = synth(dir.path(), &only_wu);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("only W_U is given"), "{}", stderr(&out));
     let integrator_in_ws = replace_once(MIXSYN, "den: [1.0, 0.001]", "den: [1.0, 0.0]");
     let out = synth(dir.path(), &integrator_in_ws);
     assert_eq!(out.status.code(), Some(1));

@@ -212,6 +212,14 @@ impl MixedSensitivitySpec {
                 "no weight given: a mixed-sensitivity design needs at least one of ws, wu, wt".into(),
             ));
         }
+        if checked.ws.is_none() && checked.wt.is_none() {
+            return Err(invalid(
+                "wu",
+                "only W_U is given: K = 0 makes K S = 0, so γ_opt = 0 and the design says nothing about \
+                 the loop; give W_S (performance) or W_T (robustness) as well"
+                    .into(),
+            ));
+        }
         Ok(checked)
     }
 }
