@@ -507,10 +507,12 @@ fn supremum(
     for k in local_maxima(values) {
         let (lo, hi) = (grid[k.saturating_sub(1)], grid[(k + 1).min(last)]);
         let (w, value) = golden_max(&mut f, lo, hi, PEAK_TOL * hi)?;
-        for (v, w) in [(values[k], grid[k]), (value, w)] {
-            if v > best.0 {
-                best = (v, w);
-            }
+        // The refined point replaces the sample only when it is higher by more than rounding,
+        // so a peak at a sample (ω = 0 above all) keeps its exact frequency.
+        let refined = value > values[k] * (1.0 + 8.0 * f64::EPSILON);
+        let (v, w) = if refined { (value, w) } else { (values[k], grid[k]) };
+        if v > best.0 {
+            best = (v, w);
         }
     }
     Ok(best)

@@ -115,6 +115,10 @@ fn assert_same_gamma(
     let direct = augmented_plant(g, MixedWeights { ws, wu, wt }).expect("augmented plant");
     let hand = by_hand(g, ws, wu, wt);
     let (a, b) = (gamma_opt(&direct), gamma_opt(&hand));
+    eprintln!(
+        "γ_opt {a:.12e} (augmented_plant), {b:.12e} (interconnections): relative {:.1e}",
+        ((a - b) / b).abs()
+    );
     assert!(
         ((a - b) / b).abs() <= 1e-8,
         "γ_opt {a:.12e} (augmented_plant) against {b:.12e} (interconnections)"
