@@ -6,6 +6,16 @@ use std::fmt::Write as _;
 use crate::analysis::Analysis;
 use crate::analysis::margin_text;
 
+/// A ratio to γ: six decimals near 1, scientific notation for the small ones (which six
+/// decimals would print as 0).
+fn ratio_text(x: f64) -> String {
+    if x >= 1e-2 {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
 /// The frequency-domain section of one H∞ design.
 #[derive(Debug, Clone)]
 pub enum Section {
@@ -50,8 +60,11 @@ pub fn sections(sections: &[Section]) -> String {
             if let Some(w) = f.weighted_peak_over_gamma {
                 let _ = writeln!(
                     s,
-                    "- {} ({}): weighted peak {:.6} γ at {:.3e} rad/s.",
-                    f.name, f.description, w.value, w.frequency
+                    "- {} ({}): weighted peak {} γ at {:.3e} rad/s.",
+                    f.name,
+                    f.description,
+                    ratio_text(w.value),
+                    w.frequency
                 );
             }
         }
