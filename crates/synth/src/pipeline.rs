@@ -141,7 +141,7 @@ fn mixed_part(
         other => other,
     })?;
     let axis_poles = checked.imaginary_axis_poles();
-    if !axis_poles.is_empty() && hinf.certificate.method != formats::HinfMethod::Riccati {
+    if !axis_poles.is_empty() && hinf.certificate.method == formats::HinfMethod::Regularized {
         hinf.certificate.method_reason.push_str(&format!(
             "; G has poles on the imaginary axis ({}), which make A3 or A4 fail (r does not excite them, \
              or no weighted output sees them): the regularisation gives them a path, so γ_opt is approached, \
