@@ -49,36 +49,18 @@
 use faer::{Mat, c64};
 
 use crate::interconnect::feedback;
-use crate::linalg::{eye, sigma_max_complex, singular_values};
+use crate::linalg::eye;
 use crate::{LtiError, Matrix, StateSpace};
 
-/// Points per decade of the logarithmic frequency grid.
-pub const POINTS_PER_DECADE: f64 = 40.0;
-/// The grid extends this factor below the slowest and above the fastest natural frequency.
-pub const GRID_EXTENSION: f64 = 100.0;
-/// Natural frequencies below this fraction of the fastest one are treated as zero (integrators
-/// computed with rounding) and do not set the lower end of the grid.
-pub const ZERO_FREQUENCY_TOL: f64 = 1e-8;
-/// `L(0)` is taken as infinite when `σ_min(A) ≤ SINGULAR_TOL σ_max(A)`.
-pub const SINGULAR_TOL: f64 = 1e-12;
-/// Relative width to which the bisection brackets a crossing frequency.
-pub const ROOT_TOL: f64 = 1e-13;
-/// A root of `Im L` is a phase crossover only if `|Im L| ≤ PHASE_RESIDUAL_TOL |L|` there (a
-/// sign change through a pole on the imaginary axis leaves a residual of order 1).
-pub const PHASE_RESIDUAL_TOL: f64 = 1e-6;
-/// Relative width to which golden-section search brackets a peak frequency.
-pub const PEAK_TOL: f64 = 1e-12;
-/// Half width of the golden-section search for each log-scaling `x_i` of the μ upper bound.
-const SCALING_RANGE: f64 = 30.0;
-/// Width to which each log-scaling `x_i` is located.
-const SCALING_TOL: f64 = 1e-9;
-/// Coordinate-descent sweeps stop when a sweep lowers the μ upper bound by less than this,
-/// relative, or after [`MAX_SWEEPS`].
-const SWEEP_TOL: f64 = 1e-12;
-/// Maximum number of coordinate-descent sweeps over the scalings.
-const MAX_SWEEPS: usize = 50;
-/// Safety cap on bisection and golden-section steps.
-const MAX_STEPS: usize = 200;
+mod classical;
+mod mu;
+mod search;
+
+pub use classical::{PHASE_RESIDUAL_TOL, SINGULAR_TOL, classical_margins};
+pub use search::{GRID_EXTENSION, PEAK_TOL, POINTS_PER_DECADE, ROOT_TOL, ZERO_FREQUENCY_TOL};
+
+use mu::{centred, mu_bounds};
+use search::{frequency_grid, supremum};
 
 /// One crossing of a SISO loop.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -194,54 +176,6 @@ pub struct MultiloopDiskMargin {
     pub frequency: f64,
 }
 
-/// Classical gain and phase margins of a SISO loop `L` (negative feedback).
-///
-/// **Method.** Crossings found on the frequency grid of the module documentation and refined
-/// by bisection; `ω = 0` is a phase crossover when `L(0)` is finite, real and negative.
-///
-/// **Errors.** [`LtiError::Incompatible`] unless `L` is 1×1; [`LtiError::IllPosed`] when
-/// `1 + L(∞) = 0`; a failed eigenvalue or singular value computation.
-pub fn classical_margins(l: &StateSpace) -> Result<ClassicalMargins, LtiError> {
-    if l.noutputs() != 1 || l.ninputs() != 1 {
-        return Err(LtiError::Incompatible {
-            what: format!(
-                "classical margins need a SISO loop, L is {}×{}",
-                l.noutputs(),
-                l.ninputs()
-            ),
-        });
-    }
-    let closed = ClosedLoop::of(l)?;
-    let response = |w: f64| -> Result<c64, LtiError> { Ok(l.freq_response(w)?[(0, 0)]) };
-    let samples: Vec<(f64, c64)> = closed
-        .grid
-        .iter()
-        .filter_map(|&w| response(w).ok().map(|v| (w, v)))
-        .collect();
-    let mut gain_margins: Vec<Crossing> = zero_frequency_crossing(l)?.into_iter().collect();
-    gain_margins.extend(
-        crossings(&samples, response, |v| v.im)?
-            .into_iter()
-            .filter(|(_, v)| v.re < 0.0 && v.im.abs() <= PHASE_RESIDUAL_TOL * v.norm())
-            .map(|(w, v)| Crossing {
-                frequency: w,
-                margin: 1.0 / v.norm(),
-            }),
-    );
-    let phase_margins = crossings(&samples, response, |v| v.norm() - 1.0)?
-        .into_iter()
-        .map(|(w, v)| Crossing {
-            frequency: w,
-            margin: phase_margin_at(v),
-        })
-        .collect();
-    Ok(ClassicalMargins {
-        gain_margins,
-        phase_margins,
-        closed_loop_stable: closed.stable,
-    })
-}
-
 /// Loop-at-a-time margins of a square loop `L`: for each loop `i`, the classical and disk
 /// margins of `l_i = 1/(S)_ii − 1`, the loop seen at channel `i` with all the other loops
 /// closed. A SISO `L` gives one entry, the margins of `L` itself.
@@ -304,10 +238,10 @@ pub fn multiloop_disk_margin(l: &StateSpace) -> Result<MultiloopDiskMargin, LtiE
 
 /// The closed loop of a loop transfer: its sensitivity realization, stability and the
 /// analysis grid (positive frequencies).
-struct ClosedLoop {
-    sensitivity: StateSpace,
-    stable: bool,
-    grid: Vec<f64>,
+pub(super) struct ClosedLoop {
+    pub(super) sensitivity: StateSpace,
+    pub(super) stable: bool,
+    pub(super) grid: Vec<f64>,
 }
 
 impl ClosedLoop {
@@ -391,247 +325,7 @@ fn broken_loop(s: &StateSpace, i: usize) -> Result<StateSpace, LtiError> {
     StateSpace::new(a, b, c, Matrix::from_fn(1, 1, |_, _| 1.0 / d - 1.0))
 }
 
-/// The logarithmic grid of the module documentation over the natural frequencies of `poles`.
-fn frequency_grid(poles: &[c64]) -> Vec<f64> {
-    let natural: Vec<f64> = poles.iter().flat_map(|p| [p.norm(), p.im.abs()]).collect();
-    let top = natural.iter().copied().fold(0.0, f64::max);
-    let natural: Vec<f64> = natural
-        .into_iter()
-        .filter(|&w| w > ZERO_FREQUENCY_TOL * top)
-        .collect();
-    let bottom = natural.iter().copied().fold(f64::INFINITY, f64::min);
-    let (lo, hi) = if natural.is_empty() {
-        (1.0 / GRID_EXTENSION, GRID_EXTENSION)
-    } else {
-        (bottom / GRID_EXTENSION, top * GRID_EXTENSION)
-    };
-    let n = (POINTS_PER_DECADE * (hi / lo).log10()).ceil() as usize;
-    let mut grid: Vec<f64> = (0..=n)
-        .map(|k| lo * (hi / lo).powf(k as f64 / n as f64))
-        .chain(natural)
-        .collect();
-    grid.sort_by(f64::total_cmp);
-    grid.dedup();
-    grid
-}
-
-/// The gain margin at `ω = 0` when `L(0)` is finite, real and negative.
-fn zero_frequency_crossing(l: &StateSpace) -> Result<Option<Crossing>, LtiError> {
-    if has_integrator(l)? {
-        return Ok(None);
-    }
-    let v = l.freq_response(0.0)?[(0, 0)];
-    Ok((v.re < 0.0).then(|| Crossing {
-        frequency: 0.0,
-        margin: 1.0 / v.norm(),
-    }))
-}
-
-/// Whether the state matrix is singular to working precision (`L(0)` infinite).
-fn has_integrator(l: &StateSpace) -> Result<bool, LtiError> {
-    let s = singular_values(l.a().as_ref())?;
-    Ok(match (s.first(), s.last()) {
-        (Some(&max), Some(&min)) => !(min > SINGULAR_TOL * max),
-        _ => false,
-    })
-}
-
-/// The roots of `g(L(jω))` bracketed by sign changes between consecutive `samples`
-/// `(ω, L(jω))`, refined by bisection, with `L` at each root.
-fn crossings(
-    samples: &[(f64, c64)],
-    response: impl Fn(f64) -> Result<c64, LtiError>,
-    g: impl Fn(c64) -> f64,
-) -> Result<Vec<(f64, c64)>, LtiError> {
-    let signed: Vec<(f64, f64)> = samples
-        .iter()
-        .map(|&(w, v)| (w, g(v)))
-        .filter(|&(_, x)| x.is_finite() && x != 0.0)
-        .collect();
-    signed
-        .windows(2)
-        .filter(|pair| (pair[0].1 < 0.0) != (pair[1].1 < 0.0))
-        .map(|pair| {
-            let w = bisect(|w| Ok(g(response(w)?)), pair[0], pair[1].0)?;
-            Ok((w, response(w)?))
-        })
-        .collect()
-}
-
-/// Bisection of `f` on `[lo, hi]` (with `f(lo) = f_lo` of the opposite sign to `f(hi)`) down to
-/// a relative width of [`ROOT_TOL`].
-fn bisect(
-    mut f: impl FnMut(f64) -> Result<f64, LtiError>,
-    (mut lo, mut f_lo): (f64, f64),
-    mut hi: f64,
-) -> Result<f64, LtiError> {
-    for _ in 0..MAX_STEPS {
-        if !(hi - lo > ROOT_TOL * hi) {
-            break;
-        }
-        let mid = 0.5 * (lo + hi);
-        let f_mid = f(mid)?;
-        if f_mid == 0.0 {
-            return Ok(mid);
-        }
-        if (f_mid < 0.0) == (f_lo < 0.0) {
-            (lo, f_lo) = (mid, f_mid);
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(0.5 * (lo + hi))
-}
-
-/// `180° + arg v` wrapped to `(−180°, 180°]`.
-fn phase_margin_at(v: c64) -> f64 {
-    let margin = 180.0 + v.arg().to_degrees();
-    if margin > 180.0 { margin - 360.0 } else { margin }
-}
-
 /// The first element minimising `key`.
 fn smallest_by(crossings: &[Crossing], key: impl Fn(&Crossing) -> f64) -> Option<Crossing> {
     crossings.iter().copied().min_by(|a, b| key(a).total_cmp(&key(b)))
-}
-
-/// `(sup f, argmax)` over `grid` (sorted, starting at 0) and `ω = ∞`, where `values` are `f` on
-/// `grid`: every local maximum of the samples is refined by golden-section search between its
-/// neighbours. Ties keep the point found first (`ω = ∞`, then increasing frequency).
-fn supremum(
-    grid: &[f64],
-    values: &[f64],
-    mut f: impl FnMut(f64) -> Result<f64, LtiError>,
-) -> Result<(f64, f64), LtiError> {
-    let mut best = (f(f64::INFINITY)?, f64::INFINITY);
-    let last = grid.len() - 1;
-    for k in local_maxima(values) {
-        let (lo, hi) = (grid[k.saturating_sub(1)], grid[(k + 1).min(last)]);
-        let (w, value) = golden_max(&mut f, lo, hi, PEAK_TOL * hi)?;
-        // The refined point replaces the sample only when it is higher by more than rounding,
-        // so a peak at a sample (ω = 0 above all) keeps its exact frequency.
-        let refined = value > values[k] * (1.0 + 8.0 * f64::EPSILON);
-        let (v, w) = if refined { (value, w) } else { (values[k], grid[k]) };
-        if v > best.0 {
-            best = (v, w);
-        }
-    }
-    Ok(best)
-}
-
-/// Indices of the local maxima of `values` (an end counts when it is not below its neighbour).
-fn local_maxima(values: &[f64]) -> impl Iterator<Item = usize> + '_ {
-    let last = values.len() - 1;
-    (0..values.len())
-        .filter(move |&k| (k == 0 || values[k] > values[k - 1]) && (k == last || values[k] >= values[k + 1]))
-}
-
-/// Golden-section search for a maximum of `f` on `[lo, hi]` down to a width `tol`; returns the
-/// better of the two last interior points and its value.
-fn golden_max(
-    mut f: impl FnMut(f64) -> Result<f64, LtiError>,
-    mut lo: f64,
-    mut hi: f64,
-    tol: f64,
-) -> Result<(f64, f64), LtiError> {
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = hi - ratio * (hi - lo);
-    let mut x2 = lo + ratio * (hi - lo);
-    let (mut f1, mut f2) = (f(x1)?, f(x2)?);
-    for _ in 0..MAX_STEPS {
-        if !(hi - lo > tol) {
-            break;
-        }
-        if f1 > f2 {
-            (hi, x2, f2) = (x2, x1, f1);
-            x1 = hi - ratio * (hi - lo);
-            f1 = f(x1)?;
-        } else {
-            (lo, x1, f1) = (x1, x2, f2);
-            x2 = lo + ratio * (hi - lo);
-            f2 = f(x2)?;
-        }
-    }
-    Ok(if f1 > f2 { (x1, f1) } else { (x2, f2) })
-}
-
-/// `S − I/2`.
-fn centred(s: &Mat<c64>) -> Mat<c64> {
-    Mat::from_fn(s.nrows(), s.ncols(), |i, j| {
-        if i == j { s[(i, j)] - 0.5 } else { s[(i, j)] }
-    })
-}
-
-/// Upper and lower bounds of `μ_Δ(M)` for `Δ` diagonal complex.
-struct MuBounds {
-    upper: f64,
-    lower: f64,
-}
-
-/// The bounds of the module documentation.
-fn mu_bounds(m: &Mat<c64>) -> Result<MuBounds, LtiError> {
-    let scaled = scale(m, &optimal_scaling(m)?);
-    let svd = scaled.svd().map_err(|_| LtiError::NoConvergence {
-        routine: "complex singular value decomposition",
-    })?;
-    let (u, v) = (svd.U().col(0), svd.V().col(0));
-    let phases: Vec<c64> = (0..m.nrows())
-        .map(|i| {
-            let z = v[i] * u[i].conj();
-            if z.norm() > 0.0 {
-                z / z.norm()
-            } else {
-                c64::new(1.0, 0.0)
-            }
-        })
-        .collect();
-    let aligned = Mat::from_fn(m.nrows(), m.ncols(), |i, j| phases[i] * m[(i, j)]);
-    let spectral_radius = aligned
-        .eigenvalues()
-        .map_err(|_| LtiError::NoConvergence {
-            routine: "complex eigenvalues",
-        })?
-        .iter()
-        .map(|l| l.norm())
-        .fold(0.0, f64::max);
-    let diagonal = (0..m.nrows()).map(|i| m[(i, i)].norm()).fold(0.0, f64::max);
-    Ok(MuBounds {
-        upper: svd.S()[0].re,
-        lower: spectral_radius.max(diagonal),
-    })
-}
-
-/// `D M D⁻¹` with `D = diag(e^{x_i})`.
-fn scale(m: &Mat<c64>, x: &[f64]) -> Mat<c64> {
-    Mat::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)] * (x[i] - x[j]).exp())
-}
-
-/// The log-scalings `x` (with `x_0 = 0`) minimising `σ̄(e^X M e^{−X})`, by coordinate descent
-/// with golden-section line searches.
-fn optimal_scaling(m: &Mat<c64>) -> Result<Vec<f64>, LtiError> {
-    let sigma = |x: &[f64]| sigma_max_complex(scale(m, x).as_ref());
-    let mut x = vec![0.0; m.nrows()];
-    let mut best = sigma(&x)?;
-    for _ in 0..MAX_SWEEPS {
-        let before = best;
-        for i in 1..x.len() {
-            let mut trial = x.clone();
-            let (lo, hi) = (x[i] - SCALING_RANGE, x[i] + SCALING_RANGE);
-            let (xi, value) = golden_max(
-                |t| {
-                    trial[i] = t;
-                    Ok(-sigma(&trial)?)
-                },
-                lo,
-                hi,
-                SCALING_TOL,
-            )?;
-            if -value < best {
-                (x[i], best) = (xi, -value);
-            }
-        }
-        if !(before - best > SWEEP_TOL * before) {
-            break;
-        }
-    }
-    Ok(x)
 }
