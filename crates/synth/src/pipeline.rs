@@ -130,17 +130,15 @@ fn mixed_part(
         field: "plant".into(),
         message: format!("the mixed-sensitivity plant cannot be built: {e}"),
     })?;
+    let axis_poles = checked.imaginary_axis_poles();
     let mut hinf = hinf_part(design, &plant).map_err(|e| match e {
-        SynthError::Hinf { path, source } if !checked.imaginary_axis_poles().is_empty() => {
-            SynthError::MixedSensitivity {
-                path,
-                hint: imaginary_axis_hint(&checked.imaginary_axis_poles()),
-                source,
-            }
-        }
+        SynthError::Hinf { path, source } if !axis_poles.is_empty() => SynthError::MixedSensitivity {
+            path,
+            hint: imaginary_axis_hint(&axis_poles),
+            source,
+        },
         other => other,
     })?;
-    let axis_poles = checked.imaginary_axis_poles();
     if !axis_poles.is_empty() && hinf.certificate.method == formats::HinfMethod::Regularized {
         hinf.certificate.method_reason.push_str(&format!(
             "; G has poles on the imaginary axis ({}), which make A3 or A4 fail (r does not excite them, \

@@ -273,19 +273,42 @@ impl Context {
             )?,
         ];
         if g.noutputs() > 1 || g.ninputs() > 1 {
-            for (name, description, sys) in [
-                ("So", "output sensitivity (I + G K)⁻¹", &loops.so),
-                ("Si", "input sensitivity (I + K G)⁻¹", &loops.si),
+            // So, To and CSo are S, T and KS unweighted: their peaks and curves are those views'.
+            enum Source<'a> {
+                Same(usize),
+                Own(&'a StateSpace),
+            }
+            for (name, description, source) in [
+                ("So", "output sensitivity (I + G K)⁻¹", Source::Same(0)),
+                ("Si", "input sensitivity (I + K G)⁻¹", Source::Own(&loops.si)),
                 (
                     "To",
                     "output complementary sensitivity G K (I + G K)⁻¹",
-                    &loops.to,
+                    Source::Same(2),
                 ),
-                ("Ti", "input complementary sensitivity K G (I + K G)⁻¹", &loops.ti),
-                ("CSo", "K (I + G K)⁻¹, from r to u", &loops.cso),
-                ("PSi", "G (I + K G)⁻¹, from an input disturbance to y", &loops.psi),
+                (
+                    "Ti",
+                    "input complementary sensitivity K G (I + K G)⁻¹",
+                    Source::Own(&loops.ti),
+                ),
+                ("CSo", "K (I + G K)⁻¹, from r to u", Source::Same(1)),
+                (
+                    "PSi",
+                    "G (I + K G)⁻¹, from an input disturbance to y",
+                    Source::Own(&loops.psi),
+                ),
             ] {
-                functions.push(self.function(name, description, sys, None, gamma, &cl.omega)?);
+                let view = match source {
+                    Source::Own(sys) => self.function(name, description, sys, None, gamma, &cl.omega)?,
+                    Source::Same(k) => FunctionView {
+                        name: name.into(),
+                        description: description.into(),
+                        weighted_peak_over_gamma: None,
+                        bound: None,
+                        ..functions[k].clone()
+                    },
+                };
+                functions.push(view);
             }
         }
         cl.analysis.functions = functions;
@@ -343,9 +366,12 @@ impl Context {
     /// The magnitude curves of a block's entries; entries with equal curves are drawn once,
     /// under the block's name.
     fn entry_curves(&self, w: &DiagonalWeight, omega: &[f64]) -> Vec<WeightCurve> {
-        let curves: Vec<Vec<f64>> = (0..w.size())
-            .map(|i| omega.iter().map(|&om| w.gains_at(om)[i]).collect())
-            .collect();
+        let mut curves = vec![Vec::with_capacity(omega.len()); w.size()];
+        for &om in omega {
+            for (curve, gain) in curves.iter_mut().zip(w.gains_at(om)) {
+                curve.push(gain);
+            }
+        }
         if curves.windows(2).all(|c| c[0] == c[1]) {
             return vec![WeightCurve {
                 name: w.name().to_string(),
