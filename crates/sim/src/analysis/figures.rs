@@ -52,6 +52,48 @@ fn line(
 /// figures are written only when the analysis has functions or weights.
 pub fn write(dir: &Path, a: &Analysis) -> Result<Vec<PathBuf>, SimError> {
     let mut written = Vec::new();
+    let title = format!(
+        "{}: singular values of the closed loop (peak {:.4e} at {:.3e} rad/s)",
+        a.name, a.closed_loop_peak.value, a.closed_loop_peak.frequency
+    );
+    let path = dir.join(format!("{}_sigma.svg", a.name));
+    draw(
+        &path,
+        &title,
+        &a.convention,
+        &sigma_lines(a),
+        SeriesLabelPosition::LowerLeft,
+    )?;
+    written.push(path);
+    if !a.functions.is_empty() {
+        let title = format!("{}: specification (each function against its bound)", a.name);
+        let path = dir.join(format!("{}_specification.svg", a.name));
+        draw(
+            &path,
+            &title,
+            &a.convention,
+            &specification_lines(a),
+            SeriesLabelPosition::LowerLeft,
+        )?;
+        written.push(path);
+    }
+    if !a.weights.is_empty() {
+        let title = format!("{}: weights and their inverses", a.name);
+        let path = dir.join(format!("{}_weights.svg", a.name));
+        draw(
+            &path,
+            &title,
+            "",
+            &weight_lines(a),
+            SeriesLabelPosition::UpperRight,
+        )?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Every singular value of the closed loop (σ̄ bold) and the γ line.
+fn sigma_lines(a: &Analysis) -> Vec<Line> {
     let omega = a.omega();
     let gamma_line = vec![a.gamma; omega.len()];
     let mut sigma_lines = Vec::new();
@@ -78,116 +120,95 @@ pub fn write(dir: &Path, a: &Analysis) -> Result<Vec<PathBuf>, SimError> {
         2,
         true,
     ));
-    let title = format!(
-        "{}: singular values of the closed loop (peak {:.4e} at {:.3e} rad/s)",
-        a.name, a.closed_loop_peak.value, a.closed_loop_peak.frequency
-    );
-    let path = dir.join(format!("{}_sigma.svg", a.name));
-    draw(
-        &path,
-        &title,
-        &a.convention,
-        &sigma_lines,
-        SeriesLabelPosition::LowerLeft,
-    )?;
-    written.push(path);
+    sigma_lines
+}
 
-    if !a.functions.is_empty() {
-        // Mixed sensitivity: S, KS, T, each with the bound γ σ̄(W⁻¹) that ‖W X‖∞ ≤ γ implies,
-        // labelled γ/|W| (it is γ/min_i |w_i| for a diagonal weight). Weighted channels (MB-PD/H∞)
-        // share one bound, γ. The bounds are drawn over the curves, so one a curve touches stays
-        // visible.
-        let mixed = a.kind == "mixed_sensitivity";
-        let shown: Vec<_> = a
-            .functions
-            .iter()
-            .filter(|f| !mixed || ["S", "KS", "T"].contains(&f.name.as_str()))
-            .take(COLORS.len())
-            .collect();
-        let mut lines = Vec::new();
-        let mut bounds = Vec::new();
-        for (i, f) in shown.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
-            lines.push(line(
-                Some(format!("σ̄({})", f.name)),
-                omega,
-                &f.curve,
-                color,
-                2,
-                false,
-            ));
-            if mixed && let Some(bound) = &f.bound {
-                let weight = match f.name.as_str() {
-                    "S" => "W_S",
-                    "KS" => "W_U",
-                    _ => "W_T",
-                };
-                bounds.push(line(Some(format!("γ/|{weight}|")), omega, bound, color, 2, true));
-            }
+/// The specification view's curves, with their bounds drawn last.
+fn specification_lines(a: &Analysis) -> Vec<Line> {
+    let omega = a.omega();
+    // Mixed sensitivity: S, KS, T, each with the bound γ σ̄(W⁻¹) that ‖W X‖∞ ≤ γ implies,
+    // labelled γ/|W| (it is γ/min_i |w_i| for a diagonal weight). Weighted channels (MB-PD/H∞)
+    // share one bound, γ. The bounds are drawn over the curves, so one a curve touches stays
+    // visible.
+    let mixed = a.kind == "mixed_sensitivity";
+    let shown: Vec<_> = a
+        .functions
+        .iter()
+        .filter(|f| !mixed || ["S", "KS", "T"].contains(&f.name.as_str()))
+        .take(COLORS.len())
+        .collect();
+    let mut lines = Vec::new();
+    let mut bounds = Vec::new();
+    for (i, f) in shown.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        lines.push(line(
+            Some(format!("σ̄({})", f.name)),
+            omega,
+            &f.curve,
+            color,
+            2,
+            false,
+        ));
+        if mixed && let Some(bound) = &f.bound {
+            let weight = match f.name.as_str() {
+                "S" => "W_S",
+                "KS" => "W_U",
+                _ => "W_T",
+            };
+            bounds.push(line(Some(format!("γ/|{weight}|")), omega, bound, color, 2, true));
         }
-        if !mixed && let Some(bound) = shown.iter().find_map(|f| f.bound.as_ref()) {
-            bounds.push(line(
-                Some(format!("γ = {:.4e}", a.gamma)),
-                omega,
-                bound,
-                BLACK,
-                2,
-                true,
-            ));
-        }
-        lines.extend(bounds);
-        let title = format!("{}: specification (each function against its bound)", a.name);
-        let path = dir.join(format!("{}_specification.svg", a.name));
-        draw(
-            &path,
-            &title,
-            &a.convention,
-            &lines,
-            SeriesLabelPosition::LowerLeft,
-        )?;
-        written.push(path);
     }
+    if !mixed && let Some(bound) = shown.iter().find_map(|f| f.bound.as_ref()) {
+        bounds.push(line(
+            Some(format!("γ = {:.4e}", a.gamma)),
+            omega,
+            bound,
+            BLACK,
+            2,
+            true,
+        ));
+    }
+    lines.extend(bounds);
+    lines
+}
 
-    if !a.weights.is_empty() {
-        let mut lines = Vec::new();
-        for (i, w) in a.weights.iter().enumerate() {
-            let color = COLORS[i % COLORS.len()];
-            // A unit weight is its own inverse: one line, labelled so.
-            if w.magnitude.iter().all(|m| (m - 1.0).abs() <= 1e-12) {
-                lines.push(line(
-                    Some(format!("|{}| = 1/|{}| = 1", w.name, w.name)),
-                    omega,
-                    &w.magnitude,
-                    color,
-                    2,
-                    false,
-                ));
-                continue;
-            }
-            let inverse: Vec<f64> = w.magnitude.iter().map(|m| 1.0 / m).collect();
+/// Each weight and its inverse (a unit weight once).
+fn weight_lines(a: &Analysis) -> Vec<Line> {
+    let omega = a.omega();
+    let mut lines = Vec::new();
+    for (i, w) in a.weights.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        // A unit weight is its own inverse: one line, labelled so.
+        if w.magnitude.iter().all(|m| (m - 1.0).abs() <= 1e-12) {
             lines.push(line(
-                Some(format!("|{}|", w.name)),
+                Some(format!("|{}| = 1/|{}| = 1", w.name, w.name)),
                 omega,
                 &w.magnitude,
                 color,
                 2,
                 false,
             ));
-            lines.push(line(
-                Some(format!("1/|{}|", w.name)),
-                omega,
-                &inverse,
-                color,
-                2,
-                true,
-            ));
+            continue;
         }
-        let title = format!("{}: weights and their inverses", a.name);
-        let path = dir.join(format!("{}_weights.svg", a.name));
-        draw(&path, &title, "", &lines, SeriesLabelPosition::UpperRight)?;
-        written.push(path);
+        let inverse: Vec<f64> = w.magnitude.iter().map(|m| 1.0 / m).collect();
+        lines.push(line(
+            Some(format!("|{}|", w.name)),
+            omega,
+            &w.magnitude,
+            color,
+            2,
+            false,
+        ));
+        lines.push(line(
+            Some(format!("1/|{}|", w.name)),
+            omega,
+            &inverse,
+            color,
+            2,
+            true,
+        ));
     }
-    Ok(written)
+    lines
 }
 
 fn draw(
