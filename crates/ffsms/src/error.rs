@@ -39,4 +39,22 @@ pub enum ModelError {
         /// `"reduced"` (H) or `"full"` (M).
         which: &'static str,
     },
+    /// An input vector has the wrong number of entries.
+    #[error("{what} has {got} values, but the robot has {expected}")]
+    WrongLength {
+        /// Which input, e.g. `"q"`.
+        what: &'static str,
+        /// The count the model needs.
+        expected: usize,
+        /// The count given.
+        got: usize,
+    },
+    /// A base attitude quaternion whose norm differs from 1 by more than 1e-6.
+    #[error(
+        "the attitude quaternion (w, x, y, z) has norm {norm}, not 1 (within 1e-6): give a unit quaternion"
+    )]
+    NonUnitQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
 }

@@ -10,6 +10,8 @@
 //!   panel and the fuel slosh, and consistent initial states.
 //! * [`integrate`]: RK4 and adaptive Dormand–Prince integrators.
 //! * [`trajectory`]: the desired joint trajectory (40)–(41).
+//! * [`spatial`]: the spatial free-floating robot with N joints from URDF: reduced model,
+//!   generalized Jacobian, full model with panel and slosh.
 //!
 //! Units are SI and radians throughout.
 
@@ -28,6 +30,7 @@ pub mod parameters;
 mod path;
 pub mod quadrature;
 mod reduced;
+pub mod spatial;
 pub mod trajectory;
 
 /// The linear-algebra crate of this API (fixed-size vectors and matrices), re-exported so that
