@@ -8,6 +8,7 @@
 //! - [`mixed`]: mixed-sensitivity designs (`G` as a system or a transfer matrix, `W_S`,
 //!   `W_U`, `W_T`);
 //! - [`physical`]: the plant description (`designs/plant.ron`);
+//! - [`spatial`]: the base-appendages file next to a robot's URDF;
 //! - [`controller_file`], [`certificate`], [`psm`]: controller files, the certificate records
 //!   they carry and the PSM record of LPV/H∞ controllers;
 //! - [`cache`]: whether a controller file can be reused (format, design hash, toolchain);
@@ -29,6 +30,7 @@ pub mod options;
 pub mod physical;
 pub mod psm;
 pub mod ron_text;
+pub mod spatial;
 pub mod specs;
 pub mod weights;
 

@@ -94,6 +94,16 @@ fn finite_point(name: &str, p: &[f64; 3]) -> Result<Vector3<f64>, ModelError> {
     }
 }
 
+impl BaseAppendages {
+    /// Checks every value (positive sizes and masses, unit and orthogonal directions, finite
+    /// points); the error names the field, e.g. `panel.along`.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        self.panel.as_ref().map(BaseMode::panel).transpose()?;
+        self.slosh.as_ref().map(BaseMode::slosh).transpose()?;
+        Ok(())
+    }
+}
+
 impl SpatialPanel {
     /// The planar model's panel parameters with the same material and size (the mount is not
     /// used).
