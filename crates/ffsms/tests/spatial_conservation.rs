@@ -72,7 +72,7 @@ fn run(appendages: &BaseAppendages, h_cm: Vector3<f64>, dt: f64, duration: f64) 
                 torque(t, &mut tau);
                 model.state_derivative(&s[..len], &tau, &mut ds[..len])?;
                 ds[len] = model
-                    .joint_rates(&s[..len])
+                    .joint_rates(&s[..len])?
                     .iter()
                     .zip(&tau)
                     .map(|(a, b)| a * b)
@@ -84,7 +84,7 @@ fn run(appendages: &BaseAppendages, h_cm: Vector3<f64>, dt: f64, duration: f64) 
             dt,
         )
         .unwrap();
-        model.renormalize(&mut x[..len]);
+        model.renormalize(&mut x[..len]).unwrap();
         let (p, h) = model.momentum(&x[..len]).unwrap();
         linear = linear.max(p.norm());
         angular_drift = angular_drift.max((h - h0).norm() / h0.norm());

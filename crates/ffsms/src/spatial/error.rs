@@ -1,5 +1,5 @@
 //! Errors in a robot description: each names the element at fault and, for URDF text, the
-//! line and column where it starts.
+//! line and column where that element starts when the error concerns one element.
 
 use thiserror::Error;
 
@@ -52,20 +52,24 @@ pub enum RobotError {
         location: Option<Location>,
     },
     /// A mass that is zero, negative or not finite.
-    #[error("link {link}: mass {mass} kg is not positive; give the link its physical mass")]
+    #[error("link {link}{}: mass {mass} kg is not positive; give the link its physical mass", at(.location))]
     NonPositiveMass {
         /// The link.
         link: String,
         /// The mass as written.
         mass: f64,
+        /// Where the link starts, for URDF text.
+        location: Option<Location>,
     },
     /// An inertia tensor that no rigid body has.
-    #[error("link {link}: the inertia tensor is not physical: {reason}")]
+    #[error("link {link}{}: the inertia tensor is not physical: {reason}", at(.location))]
     BadInertia {
         /// The link.
         link: String,
         /// What is wrong with it.
         reason: String,
+        /// Where the link starts, for URDF text.
+        location: Option<Location>,
     },
     /// A NaN or infinite number.
     #[error("{element} holds a value that is not a finite number")]
@@ -132,13 +136,15 @@ pub enum RobotError {
         /// Links on or behind the loop.
         links: Vec<String>,
     },
-    /// A joint's axis is zero or not finite.
-    #[error("joint {joint}: the axis has norm {norm}; give a unit (or at least nonzero) axis")]
+    /// A joint's axis is zero or not finite (URDF), or not a unit vector (a description).
+    #[error("joint {joint}{}: the axis has norm {norm}; give a unit (or at least nonzero) axis", at(.location))]
     BadAxis {
         /// The joint.
         joint: String,
         /// Its norm.
         norm: f64,
+        /// Where the joint starts, for URDF text.
+        location: Option<Location>,
     },
     /// The robot has no revolute or continuous joint.
     #[error("robot {robot} has no revolute or continuous joint: there is nothing to control")]
@@ -146,13 +152,16 @@ pub enum RobotError {
         /// The robot.
         robot: String,
     },
-    /// A description lists a parent at or after its child.
-    #[error("{joint} is mounted on body {parent}, which is not defined before it")]
-    ParentAfterChild {
+    /// A description mounts a joint or frame on a body that does not exist, or a joint on
+    /// the link it moves.
+    #[error("{joint} is mounted on body {parent}, {reason}")]
+    BadParent {
         /// The joint or frame.
         joint: String,
         /// The parent index as given.
         parent: usize,
+        /// Why that cannot be.
+        reason: String,
     },
     /// An end-effector index past the frames.
     #[error("the end effector is frame {index}, which does not exist")]

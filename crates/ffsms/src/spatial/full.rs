@@ -150,40 +150,53 @@ impl SpatialFullModel {
         self.total_mass
     }
 
+    fn check_state(&self, x: &[f64]) -> Result<(), ModelError> {
+        check_input("the state", x, self.layout.len())
+    }
+
     /// The joint angles of a state.
-    pub fn joint_angles<'a>(&self, x: &'a [f64]) -> &'a [f64] {
-        &x[Layout::Q..Layout::Q + self.layout.n]
+    pub fn joint_angles<'a>(&self, x: &'a [f64]) -> Result<&'a [f64], ModelError> {
+        self.check_state(x)?;
+        Ok(&x[Layout::Q..Layout::Q + self.layout.n])
     }
 
     /// The joint rates of a state.
-    pub fn joint_rates<'a>(&self, x: &'a [f64]) -> &'a [f64] {
-        &x[self.layout.qd()..self.layout.qd() + self.layout.n]
+    pub fn joint_rates<'a>(&self, x: &'a [f64]) -> Result<&'a [f64], ModelError> {
+        self.check_state(x)?;
+        Ok(&x[self.layout.qd()..self.layout.qd() + self.layout.n])
     }
 
     /// (η, s) of a state.
-    pub fn appendage_coordinates(&self, x: &[f64]) -> [f64; 2] {
-        [x[self.layout.eta()], x[self.layout.eta() + 1]]
+    pub fn appendage_coordinates(&self, x: &[f64]) -> Result<[f64; 2], ModelError> {
+        self.check_state(x)?;
+        Ok([x[self.layout.eta()], x[self.layout.eta() + 1]])
     }
 
     /// The base attitude of a state (normalised).
-    pub fn attitude(&self, x: &[f64]) -> UnitQuaternion<f64> {
+    pub fn attitude(&self, x: &[f64]) -> Result<UnitQuaternion<f64>, ModelError> {
+        self.check_state(x)?;
         let a = &x[Layout::ATTITUDE..Layout::ATTITUDE + 4];
-        UnitQuaternion::from_quaternion(Quaternion::new(a[0], a[1], a[2], a[3]))
+        let q = Quaternion::new(a[0], a[1], a[2], a[3]);
+        if q.norm() < 0.5 {
+            return Err(ModelError::NonUnitQuaternion { norm: q.norm() });
+        }
+        Ok(UnitQuaternion::from_quaternion(q))
     }
 
     /// Rescales the attitude quaternion of `x` to unit norm (after an integration step).
-    pub fn renormalize(&self, x: &mut [f64]) {
+    pub fn renormalize(&self, x: &mut [f64]) -> Result<(), ModelError> {
+        self.attitude(x)?;
         let a = &mut x[Layout::ATTITUDE..Layout::ATTITUDE + 4];
         let norm = a.iter().map(|v| v * v).sum::<f64>().sqrt();
         a.iter_mut().for_each(|v| *v /= norm);
+        Ok(())
     }
 
     /// The mass matrix in u = (ω_b, v_b, q̇, η̇, ṡ) and the speeds u at `x`; an absent
     /// appendage's row and column are the identity's (its acceleration comes out zero).
     fn assemble(&mut self, x: &[f64]) -> Result<Assembled, ModelError> {
-        check_input("the state", x, self.layout.len())?;
+        let attitude = self.attitude(x)?;
         let n = self.layout.n;
-        let attitude = self.attitude(x);
         let q = &x[Layout::Q..Layout::Q + n];
         self.rigid.ws.kinematics(&self.rigid.tree, q);
         self.rigid.ws.mass_matrix(&self.rigid.tree);
@@ -302,6 +315,11 @@ impl SpatialFullModel {
         dx[v..v + 3].fill(0.0);
         dx[v + 3..v + 6].copy_from_slice(self.rhs.fixed_rows::<3>(0).as_slice());
         dx[self.layout.qd()..self.layout.qd() + n + 2].copy_from_slice(&self.rhs.as_slice()[6..]);
+        if dx.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFinite {
+                what: "the state derivative (rates or momentum too large)",
+            });
+        }
         Ok(())
     }
 
@@ -333,7 +351,13 @@ impl SpatialFullModel {
             .enumerate()
             .filter_map(|(a, m)| m.as_ref().map(|m| m.potential_energy(x[eta + a])))
             .sum();
-        Ok(kinetic + potential)
+        let energy = kinetic + potential;
+        if !energy.is_finite() {
+            return Err(ModelError::NonFinite {
+                what: "the energy (rates or momentum too large)",
+            });
+        }
+        Ok(energy)
     }
 
     /// The total linear momentum and the angular momentum about the system centre of mass,

@@ -70,7 +70,6 @@ impl SpatialFullModel {
             x,
             dt,
         )?;
-        self.renormalize(x);
-        Ok(())
+        self.renormalize(x)
     }
 }

@@ -107,10 +107,19 @@ impl Robot {
         }
         check_mass(&self.base_link, &self.base)?;
         for (k, joint) in self.joints.iter().enumerate() {
-            if joint.parent > self.joints.len() || joint.parent == k + 1 {
-                return Err(RobotError::ParentAfterChild {
+            if joint.parent > self.joints.len() {
+                return Err(RobotError::BadParent {
                     joint: joint.name.clone(),
                     parent: joint.parent,
+                    reason: format!("which does not exist (the bodies are 0 to {})", self.joints.len()),
+                });
+            }
+            if joint.parent == k + 1 {
+                return Err(RobotError::BadParent {
+                    joint: joint.name.clone(),
+                    parent: joint.parent,
+                    reason: "the link it moves itself: a joint moves its link relative to another body"
+                        .into(),
                 });
             }
             let finite = joint
@@ -129,6 +138,7 @@ impl Robot {
                 return Err(RobotError::BadAxis {
                     joint: joint.name.clone(),
                     norm,
+                    location: None,
                 });
             }
             check_mass(&joint.link, &joint.inertia)?;
@@ -136,9 +146,10 @@ impl Robot {
         self.topological_order()?;
         for frame in &self.frames {
             if frame.body > self.joints.len() {
-                return Err(RobotError::ParentAfterChild {
+                return Err(RobotError::BadParent {
                     joint: frame.name.clone(),
                     parent: frame.body,
+                    reason: format!("which does not exist (the bodies are 0 to {})", self.joints.len()),
                 });
             }
         }
@@ -194,6 +205,7 @@ pub(crate) fn check_mass(link: &str, m: &MassProperties) -> Result<(), RobotErro
         return Err(RobotError::NonPositiveMass {
             link: link.to_string(),
             mass: m.mass,
+            location: None,
         });
     }
     let i = m.inertia_matrix();
@@ -202,6 +214,7 @@ pub(crate) fn check_mass(link: &str, m: &MassProperties) -> Result<(), RobotErro
         return Err(RobotError::BadInertia {
             link: link.to_string(),
             reason: format!("the tensor is not symmetric (by {asymmetry:e})"),
+            location: None,
         });
     }
     let mut moments: Vec<f64> = i.symmetric_eigenvalues().iter().copied().collect();
@@ -214,6 +227,7 @@ pub(crate) fn check_mass(link: &str, m: &MassProperties) -> Result<(), RobotErro
                 "its principal moments {:.6e}, {:.6e}, {:.6e} kg m² must be positive and each at most the sum of the other two",
                 moments[0], moments[1], moments[2]
             ),
+            location: None,
         });
     }
     Ok(())

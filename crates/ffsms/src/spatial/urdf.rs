@@ -47,10 +47,15 @@ struct Outline {
 }
 
 impl Outline {
+    /// Scans the element tree: `<robot>` must be the root; its `<link>` and `<joint>`
+    /// children are recorded (not the `<joint>` inside a `<transmission>`), with whether each
+    /// link holds an `<inertial>`. A document that ends inside an element is an error here,
+    /// where the parser would report something vaguer.
     fn scan(text: &str) -> Result<Self, RobotError> {
         let mut reader = quick_xml::Reader::from_str(text);
         let mut outline = Outline::default();
-        let mut open_link: Option<String> = None;
+        let mut open: Vec<(String, Location)> = Vec::new();
+        let mut seen_root = false;
         loop {
             let start = reader.buffer_position() as usize;
             let event = reader.read_event().map_err(|e| RobotError::Xml {
@@ -59,34 +64,54 @@ impl Outline {
             let (element, empty) = match &event {
                 Event::Start(e) => (e, false),
                 Event::Empty(e) => (e, true),
-                Event::End(e) => {
-                    if e.name().as_ref() == b"link" {
-                        open_link = None;
-                    }
+                Event::End(_) => {
+                    open.pop();
                     continue;
                 }
                 Event::Eof => break,
                 _ => continue,
             };
             let here = location(text, start);
-            match element.name().as_ref() {
-                b"link" => {
-                    let name = name_attribute(element);
-                    outline.links.insert(name.clone(), (here, false));
-                    if !empty {
-                        open_link = Some(name);
-                    }
+            let tag = String::from_utf8_lossy(element.name().as_ref()).into_owned();
+            if open.is_empty() {
+                if seen_root || tag != "robot" {
+                    return Err(RobotError::Xml {
+                        message: format!(
+                            "the document's root element is <{tag}> ({here}): a URDF is one <robot> element"
+                        ),
+                    });
                 }
-                b"joint" => {
+                seen_root = true;
+            }
+            let parent: Vec<&str> = open.iter().map(|(t, _)| t.as_str()).collect();
+            match (tag.as_str(), parent.as_slice()) {
+                ("link", ["robot"]) => {
+                    outline.links.insert(name_attribute(element), (here, false));
+                }
+                ("joint", ["robot"]) => {
                     outline.joints.insert(name_attribute(element), here);
                 }
-                b"inertial" => {
-                    if let Some(entry) = open_link.as_ref().and_then(|l| outline.links.get_mut(l)) {
+                ("inertial", ["robot", "link"]) => {
+                    let link = open.last().map(|(_, l)| *l);
+                    if let Some(entry) = outline.links.values_mut().find(|(at, _)| Some(*at) == link) {
                         entry.1 = true;
                     }
                 }
                 _ => {}
             }
+            if !empty {
+                open.push((tag, here));
+            }
+        }
+        if let Some((tag, at)) = open.last() {
+            return Err(RobotError::Xml {
+                message: format!("the document ends inside <{tag}>, opened at {at}: close it"),
+            });
+        }
+        if !seen_root {
+            return Err(RobotError::Xml {
+                message: "the document has no <robot> element".into(),
+            });
         }
         Ok(outline)
     }
@@ -220,6 +245,14 @@ impl<'a> Builder<'a> {
             .collect();
         let root = match roots[..] {
             [root] => root,
+            [] if urdf.links.is_empty() => {
+                return Err(RobotError::Xml {
+                    message: format!(
+                        "robot {} has no <link>: a free-floating robot needs a base link",
+                        urdf.name
+                    ),
+                });
+            }
             [] => {
                 return Err(RobotError::Cycle {
                     links: urdf.links.iter().map(|l| l.name.clone()).collect(),
@@ -263,7 +296,17 @@ impl<'a> Builder<'a> {
             com: inertial.origin.xyz.0,
             inertia: std::array::from_fn(|a| std::array::from_fn(|b| tensor[(a, b)])),
         };
-        super::robot::check_mass(name, &props)?;
+        super::robot::check_mass(name, &props).map_err(|e| match e {
+            RobotError::NonPositiveMass { link, mass, .. } => {
+                RobotError::NonPositiveMass { link, mass, location }
+            }
+            RobotError::BadInertia { link, reason, .. } => RobotError::BadInertia {
+                link,
+                reason,
+                location,
+            },
+            other => other,
+        })?;
         Ok((
             inertial.mass.value,
             Vector3::from(inertial.origin.xyz.0),
@@ -338,6 +381,7 @@ impl<'a> Builder<'a> {
                             return Err(RobotError::BadAxis {
                                 joint: joint.name.clone(),
                                 norm,
+                                location: self.outline.joints.get(&joint.name).copied(),
                             });
                         }
                         joints[body - 1] = Some(Joint {
