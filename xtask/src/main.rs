@@ -12,6 +12,7 @@ mod evaluate;
 mod hinf_text;
 mod inspect;
 mod model;
+mod model_spatial;
 mod simulate;
 mod synth_cmd;
 
@@ -43,7 +44,8 @@ enum Command {
     Synth(synth_cmd::Args),
     /// Show a controller file, print it as JSON, or export its realization.
     Inspect(inspect::Args),
-    /// Evaluate the reduced joint-space model (1) at one state: H, c_h, g_h, theta0_dot.
+    /// Evaluate the reduced joint-space model (1) at one state: H, c_h, g_h and the base
+    /// velocity, of the planar arm or of a URDF robot (--robot).
     Model(model::Args),
     /// One closed-loop run of a controller on the scenario, written as CSV.
     Simulate(simulate::Args),

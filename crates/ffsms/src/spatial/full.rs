@@ -292,7 +292,11 @@ impl SpatialFullModel {
         }
         self.rhs.fixed_rows_mut::<6>(0).copy_from(&force_vector(&base));
         let factor = std::mem::replace(&mut self.mass, DMatrix::zeros(0, 0));
-        let chol = Cholesky::new(factor).ok_or(ModelError::NotPositiveDefinite { which: "full" })?;
+        let Some(chol) = Cholesky::new(factor) else {
+            let speeds = self.layout.speeds();
+            self.mass = DMatrix::zeros(speeds, speeds);
+            return Err(ModelError::NotPositiveDefinite { which: "full" });
+        };
         chol.solve_mut(&mut self.rhs);
         self.mass = chol.unpack();
         // ẋ: positions.

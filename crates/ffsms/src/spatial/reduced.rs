@@ -227,12 +227,16 @@ impl SpatialReducedModel {
         check_input("τ", tau, self.dof())?;
         check_input("q̈", qdd, self.dof())?;
         self.terms(attitude, h_cm, q, qd)?;
+        self.factor.copy_from(&self.terms.h);
+        let n = self.tree.dof();
+        let factor = std::mem::replace(&mut self.factor, DMatrix::zeros(0, 0));
+        let Some(chol) = Cholesky::new(factor) else {
+            self.factor = DMatrix::zeros(n, n);
+            return Err(ModelError::NotPositiveDefinite { which: "reduced" });
+        };
         for (k, out) in qdd.iter_mut().enumerate() {
             *out = tau[k] - self.terms.c_h[k] - self.terms.g_h[k];
         }
-        self.factor.copy_from(&self.terms.h);
-        let factor = std::mem::replace(&mut self.factor, DMatrix::zeros(0, 0));
-        let chol = Cholesky::new(factor).ok_or(ModelError::NotPositiveDefinite { which: "reduced" })?;
         let mut rhs = nalgebra::DVectorViewMut::from_slice(qdd, self.tree.dof());
         chol.solve_mut(&mut rhs);
         self.factor = chol.unpack();
