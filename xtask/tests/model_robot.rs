@@ -2,11 +2,16 @@
 //! Pinocchio 4.1.0 (the reference of crates/ffsms/tests/spatial_pinocchio.rs, same state), and
 //! the errors for wrong counts and a non-unit attitude.
 
-mod common;
-
 use std::path::Path;
+use std::process::{Command, Output};
 
-use common::run;
+fn run(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_xtask"))
+        .current_dir(cwd)
+        .args(args)
+        .output()
+        .expect("running xtask")
+}
 
 fn repo() -> &'static Path {
     Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))

@@ -223,9 +223,7 @@ impl SpatialFullModel {
             .fixed_view_mut::<6, 6>(0, 0)
             .copy_from(&inertia_matrix(&system));
         self.mass.view_mut((0, 6), (6, n)).copy_from(&ws.coupling);
-        self.mass
-            .view_mut((6, 0), (n, 6))
-            .copy_from(&ws.coupling.transpose());
+        ws.coupling.transpose_to(&mut self.mass.view_mut((6, 0), (n, 6)));
         self.mass.view_mut((6, 6), (n, n)).copy_from(&ws.joint_inertia);
         // u = (ω_b, v_b, q̇, ξ̇): v_b from the linear momentum M v_cm.
         let v = self.layout.velocities();
