@@ -261,14 +261,15 @@ impl SpatialInertia {
     /// m, Eᵀh + m r and EᵀĪE − [r][Eᵀh] − [Eᵀh + m r][r] (Featherstone (2.66)).
     pub fn back(&self, x: &Transform) -> SpatialInertia {
         let h = x.rotation.tr_mul(&self.first_moment);
-        let r = skew(&x.translation);
-        let moved = h + self.mass * x.translation;
+        let r = &x.translation;
+        let moved = h + self.mass * r;
+        // −[r][h] − [h + m r][r], with [a][b] = b aᵀ − (a·b) I.
+        let shift =
+            Matrix3::identity() * (r.dot(&h) + moved.dot(r)) - h * r.transpose() - r * moved.transpose();
         SpatialInertia {
             mass: self.mass,
             first_moment: moved,
-            rotational: x.rotation.transpose() * self.rotational * x.rotation
-                - r * skew(&h)
-                - skew(&moved) * r,
+            rotational: x.rotation.tr_mul(&(self.rotational * x.rotation)) + shift,
         }
     }
 

@@ -54,7 +54,6 @@ pub struct SpatialReducedModel {
     /// The base rows of the bias at the full velocity.
     bias_base: Vector6<f64>,
     factor: DMatrix<f64>,
-    zeros: DVector<f64>,
     terms: SpatialTerms,
 }
 
@@ -105,7 +104,6 @@ impl SpatialReducedModel {
             base_twist: Motion::default(),
             bias_base: Vector6::zeros(),
             factor: DMatrix::zeros(n, n),
-            zeros: DVector::zeros(n),
             terms: SpatialTerms {
                 h: DMatrix::zeros(n, n),
                 c_h: DVector::zeros(n),
@@ -155,12 +153,9 @@ impl SpatialReducedModel {
         v
     }
 
-    /// Joint forces C_m − Wᵀ C_0 of the bias at base twist `twist` and rates `qd`.
-    fn reduced_bias(&mut self, twist: &Vector6<f64>, qd_is_zero: bool, qd: &[f64], out_g: bool) {
-        let rates: &[f64] = if qd_is_zero { self.zeros.as_slice() } else { qd };
-        self.ws
-            .inverse_dynamics(&self.tree, &motion_of(twist), &Motion::default(), rates, None);
-        let target = if out_g {
+    /// Joint forces C_m − Wᵀ C_0 of the bias the last tree pass left, into c_h or g_h.
+    fn reduce_bias(&mut self, into_g: bool) {
+        let target = if into_g {
             &mut self.terms.g_h
         } else {
             &mut self.terms.c_h
@@ -191,9 +186,12 @@ impl SpatialReducedModel {
             1.0,
         );
         self.base_twist = motion_of(&twist);
-        self.reduced_bias(&twist, false, qd, false);
+        self.ws
+            .inverse_dynamics(&self.tree, &self.base_twist, &Motion::default(), qd, None);
+        self.reduce_bias(false);
         self.bias_base = self.ws.base_force;
-        self.reduced_bias(&momentum, true, qd, true);
+        self.ws.rigid_motion_bias(&self.tree, &motion_of(&momentum));
+        self.reduce_bias(true);
         self.terms.c_h -= &self.terms.g_h;
         self.terms.omega0 = attitude.transform_vector(&self.base_twist.angular);
         self.terms.v0 = attitude.transform_vector(&self.base_twist.linear);

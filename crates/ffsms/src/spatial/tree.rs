@@ -213,4 +213,17 @@ impl TreeWorkspace {
         }
         self.base_force = force_vector(&self.f[0]);
     }
+
+    /// The bias when every body moves with the same twist (q̇ = 0, no accelerations), at the
+    /// current kinematics and composite inertias: each subtree's force is v ×* I^c v, so joint
+    /// k takes S_kᵀ (v_k ×* I^c_k v_k) with v_k the twist in its frame, and the base
+    /// V ×* I_C V. Same result as [`Self::inverse_dynamics`] with q̇ = 0, in one pass.
+    pub fn rigid_motion_bias(&mut self, tree: &Tree, twist: &Motion) {
+        for &b in &tree.order {
+            let v = self.from_base[b].motion(twist);
+            let f = v.cross_force(&self.composite[b].apply(&v));
+            self.joint_force[b - 1] = tree.subspace(b).dot(&f);
+        }
+        self.base_force = force_vector(&twist.cross_force(&self.system_inertia.apply(twist)));
+    }
 }
