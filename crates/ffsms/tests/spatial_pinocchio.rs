@@ -5,7 +5,8 @@
 //! gravity zero. H* = M_mm − M_m0 M_00⁻¹ M_0m from `crba`; the base velocity from
 //! M_00 v_b = (0, Rᵀ h_cm) − M_0m q̇ (Pinocchio's (linear, angular) local convention); the
 //! reduced bias b_m − M_m0 M_00⁻¹ b_0 from `nonLinearEffects`, g_h the same at q̇ = 0; q̈ also
-//! from `aba` (it agrees with the H* route to 9e-16). Measured once on 2026-12-19.
+//! from `aba` (it agrees with the H* route to 9e-16). Measured once on 2026-12-19 with
+//! tests/data/spart_pinocchio_reference.py.
 
 use ffsms::nalgebra::Vector3;
 use ffsms::spatial::{Robot, SpatialReducedModel, attitude_from_wxyz};
@@ -138,14 +139,18 @@ fn spart() -> Robot {
     .unwrap()
 }
 
+/// Asserts agreement to `tol` relative to the largest entry and prints the worst deviation.
 fn assert_close(what: &str, got: &[f64], want: &[f64], tol: f64) {
     let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut worst = 0.0f64;
     for (k, (g, w)) in got.iter().zip(want).enumerate() {
         assert!(
             (g - w).abs() <= tol * scale,
             "{what}[{k}]: {g} vs Pinocchio {w} (scale {scale})"
         );
+        worst = worst.max((g - w).abs() / scale);
     }
+    eprintln!("{what}: worst deviation from Pinocchio {worst:.1e} of the largest entry");
 }
 
 #[test]
@@ -178,17 +183,17 @@ fn reduced_model_matches_pinocchio() {
         .map(|(i, j)| t.h[(i, j)])
         .collect();
     assert_close("H*", &got, &flat, 1e-12);
-    assert_close("c_h", t.c_h.as_slice(), &C_H, 1e-11);
-    assert_close("g_h", t.g_h.as_slice(), &G_H, 1e-9);
-    assert_close("omega0", t.omega0.as_slice(), &OMEGA0, 1e-11);
-    assert_close("v0", t.v0.as_slice(), &V0, 1e-11);
+    assert_close("c_h", t.c_h.as_slice(), &C_H, 1e-12);
+    assert_close("g_h", t.g_h.as_slice(), &G_H, 1e-12);
+    assert_close("omega0", t.omega0.as_slice(), &OMEGA0, 1e-12);
+    assert_close("v0", t.v0.as_slice(), &V0, 1e-12);
     let mut qdd = [0.0; 7];
     let omega0_dot = model
         .joint_accelerations(&attitude, &h_cm, &Q, &QD, &TAU, &mut qdd)
         .unwrap();
-    assert_close("qdd", &qdd, &QDD, 1e-11);
-    assert_close("omega0_dot", omega0_dot.as_slice(), &OMEGA0_DOT, 1e-10);
+    assert_close("qdd", &qdd, &QDD, 1e-12);
+    assert_close("omega0_dot", omega0_dot.as_slice(), &OMEGA0_DOT, 1e-12);
     let zero = model.terms(&attitude, &Vector3::zeros(), &Q, &QD).unwrap();
-    assert_close("c_h at h_cm = 0", zero.c_h.as_slice(), &C_H_ZERO_MOMENTUM, 1e-11);
+    assert_close("c_h at h_cm = 0", zero.c_h.as_slice(), &C_H_ZERO_MOMENTUM, 1e-12);
     assert!(zero.g_h.iter().all(|g| *g == 0.0));
 }
