@@ -12,7 +12,7 @@ pub(crate) fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
 
 /// The rotation by `angle` about the unit axis `axis` (Rodrigues' formula), mapping vectors of
 /// the rotated frame into the fixed one.
-pub(crate) fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+pub fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     let (s, c) = angle.sin_cos();
     let k = skew(axis);
     Matrix3::identity() + s * k + (1.0 - c) * (k * k)
@@ -21,7 +21,7 @@ pub(crate) fn axis_angle(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
 /// The rotation of URDF's `rpy` (roll about x, then pitch about y, then yaw about z, all in
 /// fixed axes): R = R_z(yaw) R_y(pitch) R_x(roll), mapping child-frame vectors into the
 /// parent frame.
-pub(crate) fn rpy_rotation(rpy: &[f64; 3]) -> Matrix3<f64> {
+pub fn rpy_rotation(rpy: &[f64; 3]) -> Matrix3<f64> {
     let (sr, cr) = rpy[0].sin_cos();
     let (sp, cp) = rpy[1].sin_cos();
     let (sy, cy) = rpy[2].sin_cos();

@@ -22,6 +22,7 @@ mod jacobian;
 mod reduced;
 mod robot;
 mod tree;
+#[cfg(feature = "urdf")]
 mod urdf;
 
 pub use algebra::{Force, MassProperties, Motion, SpatialInertia, Transform};
