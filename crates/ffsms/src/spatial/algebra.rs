@@ -278,10 +278,46 @@ impl SpatialInertia {
         0.5 * m.dot(&self.apply(m))
     }
 
-    /// The inertia tensor about the centre of mass (needs m > 0).
+    /// The inertia tensor about the centre of mass (needs m > 0): Ī + m [c][c], with
+    /// [c][c] = c cᵀ − |c|² I.
     pub fn central_rotational(&self) -> Matrix3<f64> {
-        let c = skew(&(self.first_moment / self.mass));
-        self.rotational + self.mass * c * c
+        let c = self.first_moment / self.mass;
+        self.rotational + self.mass * (c * c.transpose() - Matrix3::identity() * c.norm_squared())
+    }
+}
+
+/// The inverse of a spatial inertia, for solving I (ω; v) = (n; f): with the centre of mass
+/// c = h / m and the central inertia I_c = Ī + m [c][c], ω = I_c⁻¹ (n − c × f) and
+/// v = f / m + c × ω (block elimination of the 6×6 matrix: two 3×3 solves instead of one 6×6).
+#[derive(Debug, Clone, Copy)]
+pub struct InertiaSolver {
+    mass: f64,
+    com: Vector3<f64>,
+    central: nalgebra::Cholesky<f64, nalgebra::U3>,
+}
+
+impl InertiaSolver {
+    /// The solver of `inertia`, or `None` if it is not positive definite.
+    pub fn new(inertia: &SpatialInertia) -> Option<Self> {
+        if !(inertia.mass > 0.0 && inertia.mass.is_finite()) {
+            return None;
+        }
+        let com = inertia.first_moment / inertia.mass;
+        let central = inertia.central_rotational();
+        Some(Self {
+            mass: inertia.mass,
+            com,
+            central: nalgebra::Cholesky::new((central + central.transpose()) * 0.5)?,
+        })
+    }
+
+    /// The motion (ω; v) with I (ω; v) = (n; f), both as (angular; linear) 6-vectors.
+    pub fn solve(&self, moment: &Vector3<f64>, force: &Vector3<f64>) -> Motion {
+        let angular = self.central.solve(&(moment - self.com.cross(force)));
+        Motion {
+            angular,
+            linear: force / self.mass + self.com.cross(&angular),
+        }
     }
 }
 
@@ -291,6 +327,19 @@ mod tests {
 
     fn sample_transform() -> Transform {
         Transform::from_placement(&rpy_rotation(&[0.3, -1.1, 2.0]), &Vector3::new(0.5, -0.2, 1.3))
+    }
+
+    #[test]
+    fn the_inertia_solver_inverts_the_spatial_inertia() {
+        let i = SpatialInertia::from_com(
+            4.0,
+            &Vector3::new(0.1, 0.2, -0.3),
+            &Matrix3::new(2.0, 0.1, -0.2, 0.1, 3.0, 0.05, -0.2, 0.05, 1.5),
+        );
+        let m = Motion::new(Vector3::new(0.1, -0.4, 0.7), Vector3::new(1.0, 2.0, -0.5));
+        let f = i.apply(&m);
+        let back = InertiaSolver::new(&i).unwrap().solve(&f.moment, &f.force);
+        assert!((back.angular - m.angular).norm() + (back.linear - m.linear).norm() < 1e-14);
     }
 
     #[test]

@@ -14,12 +14,12 @@
 //!
 //! With h_cm ≠ 0, c_h and g_h depend on the attitude through Rᵀ h_cm.
 
-use nalgebra::{Cholesky, DMatrix, DVector, Dyn, Matrix6, OMatrix, U6, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Cholesky, DMatrix, DVector, Dyn, OMatrix, U6, UnitQuaternion, Vector3, Vector6};
 
-use super::algebra::Motion;
+use super::algebra::{InertiaSolver, Motion};
 use super::error::RobotError;
 use super::robot::Robot;
-use super::tree::{Tree, TreeWorkspace, inertia_matrix, motion_of};
+use super::tree::{Tree, TreeWorkspace, motion_of};
 use crate::ModelError;
 
 /// H*, c_h, g_h of (1) and the base velocity at one state.
@@ -45,7 +45,7 @@ pub struct SpatialReducedModel {
     /// I_C⁻¹ F (6 × N).
     pub(crate) w: OMatrix<f64, U6, Dyn>,
     /// The factor of I_C.
-    pub(crate) system: Option<Cholesky<f64, U6>>,
+    pub(crate) system: Option<InertiaSolver>,
     /// The base twist of the last evaluation, base coordinates.
     pub(crate) base_twist: Motion,
     /// The end effector: its body and the transform from that body's frame to its frame.
@@ -70,6 +70,18 @@ pub(crate) fn check_input(what: &'static str, values: &[f64], expected: usize) -
         return Err(ModelError::NonFinite { what });
     }
     Ok(())
+}
+
+/// A motion as (ω; v).
+fn twist_vector(m: &Motion) -> Vector6<f64> {
+    Vector6::new(
+        m.angular.x,
+        m.angular.y,
+        m.angular.z,
+        m.linear.x,
+        m.linear.y,
+        m.linear.z,
+    )
 }
 
 /// The unit quaternion of (w, x, y, z): an error if its norm differs from 1 by more than
@@ -124,17 +136,28 @@ impl SpatialReducedModel {
         check_input("q", q, self.dof())?;
         self.ws.kinematics(&self.tree, q);
         self.ws.mass_matrix(&self.tree);
-        let chol = Matrix6::cholesky(inertia_matrix(&self.ws.system_inertia)).ok_or(
-            ModelError::NotPositiveDefinite {
-                which: "system (I_C)",
-            },
-        )?;
-        self.w.copy_from(&self.ws.coupling);
-        chol.solve_mut(&mut self.w);
-        self.system = Some(chol);
+        let system = InertiaSolver::new(&self.ws.system_inertia).ok_or(ModelError::NotPositiveDefinite {
+            which: "system (I_C)",
+        })?;
+        for k in 0..self.tree.dof() {
+            let column = self.ws.coupling.column(k);
+            let twist = system.solve(
+                &column.fixed_rows::<3>(0).into_owned(),
+                &column.fixed_rows::<3>(3).into_owned(),
+            );
+            self.w.set_column(k, &twist_vector(&twist));
+        }
+        self.system = Some(system);
         self.terms.h.copy_from(&self.ws.joint_inertia);
         self.terms.h.gemm_tr(-1.0, &self.ws.coupling, &self.w, 1.0);
         Ok(())
+    }
+
+    /// I_C⁻¹ (n; f) as (ω; v), after [`Self::inertia_at`].
+    fn solve_system(&self, moment: &Vector3<f64>, force: &Vector3<f64>) -> Vector6<f64> {
+        self.system
+            .as_ref()
+            .map_or_else(Vector6::zeros, |s| twist_vector(&s.solve(moment, force)))
     }
 
     /// The reduced inertia H*(q) = H_mm − Fᵀ I_C⁻¹ F.
@@ -146,11 +169,7 @@ impl SpatialReducedModel {
     /// The base twist per unit momentum: I_C⁻¹ (Rᵀ h_cm; 0), base coordinates.
     pub(crate) fn momentum_twist(&self, attitude: &UnitQuaternion<f64>, h_cm: &Vector3<f64>) -> Vector6<f64> {
         let hb = attitude.inverse_transform_vector(h_cm);
-        let mut v = Vector6::new(hb.x, hb.y, hb.z, 0.0, 0.0, 0.0);
-        if let Some(chol) = &self.system {
-            chol.solve_mut(&mut v);
-        }
-        v
+        self.solve_system(&hb, &Vector3::zeros())
     }
 
     /// Joint forces C_m − Wᵀ C_0 of the bias the last tree pass left, into c_h or g_h.
@@ -238,10 +257,10 @@ impl SpatialReducedModel {
         let mut rhs = nalgebra::DVectorViewMut::from_slice(qdd, self.tree.dof());
         chol.solve_mut(&mut rhs);
         self.factor = chol.unpack();
-        let mut base = self.bias_base;
-        if let Some(system) = &self.system {
-            system.solve_mut(&mut base);
-        }
+        let mut base = self.solve_system(
+            &self.bias_base.fixed_rows::<3>(0).into_owned(),
+            &self.bias_base.fixed_rows::<3>(3).into_owned(),
+        );
         base.gemv(
             1.0,
             &self.w,
