@@ -42,7 +42,8 @@ impl Numbers {
     /// The values, which must be exactly `n`: `option` and `what` name them in the error.
     pub fn exactly(&self, n: usize, option: &str, what: &str) -> Result<&[f64]> {
         if self.0.len() != n {
-            bail!("{option} takes {n} values ({what}), got {}", self.0.len());
+            let values = if n == 1 { "value" } else { "values" };
+            bail!("{option} takes {n} {values} ({what}), got {}", self.0.len());
         }
         Ok(&self.0)
     }
@@ -195,7 +196,7 @@ mod tests {
             ),
             (
                 &["--q-deg", "1,2", "--qd", "0,0", "--h-cm", "1,2,3"],
-                "--h-cm takes 1 values",
+                "--h-cm takes 1 value",
             ),
             (&["--qd", "0,0", "--h-cm", "1"], "--q-deg Q1,Q2"),
             (

@@ -40,7 +40,7 @@ pub enum ModelError {
         which: &'static str,
     },
     /// An input vector has the wrong number of entries.
-    #[error("{what} has {got} values, but the robot has {expected}")]
+    #[error("{what} has {got} values; {expected} are needed")]
     WrongLength {
         /// Which input, e.g. `"q"`.
         what: &'static str,
@@ -54,6 +54,14 @@ pub enum ModelError {
         "the attitude quaternion (w, x, y, z) has norm {norm}, not 1 (within 1e-6): give a unit quaternion"
     )]
     NonUnitQuaternion {
+        /// Its norm.
+        norm: f64,
+    },
+    /// A state whose attitude quaternion has collapsed (norm below 0.5, or not finite).
+    #[error(
+        "the state's attitude quaternion has norm {norm}: it must stay near 1; renormalise the state after each integration step"
+    )]
+    DegenerateAttitude {
         /// Its norm.
         norm: f64,
     },

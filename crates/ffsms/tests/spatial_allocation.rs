@@ -1,6 +1,6 @@
 //! The spatial model's evaluations allocate nothing once built: a counting global allocator
-//! watches `terms`, `joint_accelerations`, `generalized_jacobian`, `state_derivative` and an
-//! RK4 step.
+//! watches `terms`, `joint_accelerations`, `generalized_jacobian`, `state_derivative`,
+//! `energy`, `momentum` and an RK4 step.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -60,6 +60,8 @@ fn evaluations_do_not_allocate() {
                 .unwrap();
             reduced.generalized_jacobian(&attitude, &h_cm, &q).unwrap();
             full.state_derivative(&x, &tau, &mut dx).unwrap();
+            full.energy(&x).unwrap();
+            full.momentum(&x).unwrap();
             full.rk4_step(
                 &mut rk,
                 &mut |_, _, out: &mut [f64]| out.copy_from_slice(&tau),

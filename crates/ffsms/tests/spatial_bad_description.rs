@@ -372,3 +372,25 @@ fn ron_round_trip_of_spart_changes_nothing() {
     let back: Robot = ron::from_str(&pretty).expect("deserialises");
     assert_eq!(back, robot);
 }
+
+#[test]
+fn ron_robot_with_a_joint_rotation_that_is_not_a_rotation() {
+    let mut robot = spart_via_ron();
+    robot.joints[2].origin_rotation = [[2.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.3]];
+    let error = refused(&robot);
+    assert!(matches!(error, RobotError::NotARotation { .. }), "{error:?}");
+    assert_message(&error, &["joint Joint_3: origin_rotation", "not a rotation"]);
+    let mut mirrored = spart_via_ron();
+    mirrored.joints[0].origin_rotation = [[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert_message(&refused(&mirrored), &["det = -1"]);
+}
+
+#[test]
+fn ron_robot_with_a_bad_frame() {
+    let mut robot = spart_via_ron();
+    robot.frames[0].origin_xyz[1] = f64::NAN;
+    assert_message(&refused(&robot), &["frame Link_EE", "not a finite number"]);
+    let mut skewed = spart_via_ron();
+    skewed.frames[0].rotation[0][1] = 0.5;
+    assert_message(&refused(&skewed), &["frame Link_EE: rotation", "not a rotation"]);
+}

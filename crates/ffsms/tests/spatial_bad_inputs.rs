@@ -85,7 +85,7 @@ fn assert_wrong_length<T: std::fmt::Debug>(
             };
             assert_message(
                 &error,
-                &[what, &format!("{got} values"), &format!("has {expected}")],
+                &[what, &format!("{got} values"), &format!("{expected} are needed")],
             );
         }
         other => panic!("expected WrongLength for {what} ({got} instead of {expected}), got {other:?}"),
@@ -142,7 +142,7 @@ fn joint_accelerations_with_wrong_lengths() {
     for mut qdd in wrong_lengths(&qdd) {
         let len = qdd.len();
         let r = model.joint_accelerations(&identity(), &h_cm(), &Q, &QD, &tau, &mut qdd);
-        assert_wrong_length(r, "q̈", 7, len);
+        assert_wrong_length(r, "the q̈ buffer", 7, len);
     }
     assert!(
         model
@@ -499,4 +499,65 @@ fn slosh_alone_with_bad_direction_and_no_panel() {
         }),
     };
     assert_appendage_error(appendages, "slosh.direction");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Buffers and states that do not belong to the model.
+
+#[test]
+fn the_acceleration_buffer_is_an_output_its_values_do_not_matter() {
+    let mut model = SpatialReducedModel::new(&spart()).unwrap();
+    let mut qdd = [f64::NAN; 7];
+    model
+        .joint_accelerations(&identity(), &h_cm(), &Q, &QD, &[0.1; 7], &mut qdd)
+        .unwrap();
+    assert!(qdd.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn rk4_follows_a_state_of_another_length() {
+    let mut rk = ffsms::spatial::SpatialRk4::new(2);
+    let mut x = vec![1.0, 2.0, 3.0];
+    rk.step(
+        &mut |_, x: &[f64], dx: &mut [f64]| {
+            dx.copy_from_slice(x);
+            Ok::<(), ModelError>(())
+        },
+        0.0,
+        &mut x,
+        0.1,
+    )
+    .unwrap();
+    assert!((x[2] / 3.0 - 0.1f64.exp()).abs() < 1e-6);
+}
+
+#[test]
+fn an_absent_appendage_holds_no_energy_whatever_its_state() {
+    let mut model = SpatialFullModel::new(&spart(), &BaseAppendages::default()).unwrap();
+    let mut ic = SpatialInitialConditions::at_rest(identity(), Q.to_vec(), vec![0.0; 7], Vector3::zeros());
+    ic.panel = (0.0, 4.0);
+    ic.slosh = (0.0, 3.0);
+    let mut x = model.consistent_state(&ic).unwrap();
+    assert_eq!(model.energy(x.as_slice()).unwrap(), 0.0);
+    // Even written into the state by hand.
+    let n = 7;
+    x[9 + n + 6 + n] = 4.0;
+    assert_eq!(model.energy(x.as_slice()).unwrap(), 0.0);
+}
+
+#[test]
+fn a_collapsed_state_quaternion_is_an_error() {
+    let mut model = SpatialFullModel::new(&spart(), &BaseAppendages::default()).unwrap();
+    let ic = SpatialInitialConditions::at_rest(identity(), Q.to_vec(), QD.to_vec(), h_cm());
+    let mut x = model.consistent_state(&ic).unwrap();
+    x.rows_mut(3, 4).fill(0.0);
+    let mut dx = vec![0.0; model.state_len()];
+    let error = model
+        .state_derivative(x.as_slice(), &[0.0; 7], &mut dx)
+        .unwrap_err();
+    assert!(
+        matches!(error, ModelError::DegenerateAttitude { .. }),
+        "{error:?}"
+    );
+    assert_message(&error, &["renormalise"]);
 }

@@ -149,7 +149,7 @@ fn urdf_inertia_with_a_negative_diagonal() {
         panic!("expected BadInertia, got {error:?}: {error}");
     };
     assert_eq!(link, "L2");
-    assert!(reason.contains("positive"), "{reason}");
+    assert!(reason.contains("non-negative"), "{reason}");
     assert_message(&error, &["link L2", "not physical"]);
 }
 
@@ -481,4 +481,22 @@ fn urdf_file_that_does_not_exist() {
     assert_eq!(got, &path.display().to_string());
     assert!(!message.is_empty());
     assert_message(&error, &[&path.display().to_string(), "cannot read"]);
+}
+
+/// A point-mass tool on a fixed joint (zero inertia tensor, as in many ROS descriptions) is
+/// a valid link: only the merged bodies must have a positive definite inertia.
+#[test]
+fn urdf_point_mass_tool_on_a_fixed_joint_is_accepted() {
+    let mut elements = small();
+    elements.push(link_with("tool", &inertial("0.5", ["0", "0", "0"])));
+    elements.push(joint("tool_joint", "fixed", "L2", "tool", "0 0 1"));
+    let parsed = Robot::from_urdf(&robot(&elements)).expect("a point-mass tool is accepted");
+    assert_eq!(parsed.dof(), 2);
+    assert!((parsed.joints[1].inertia.mass - 4.5).abs() < 1e-12);
+    assert_eq!(parsed.end_effector_frame().map(|f| f.name.as_str()), Some("tool"));
+    // A moving link that is a point mass alone is still refused: its body has no inertia.
+    let mut point = small();
+    point[2] = link_with("L2", &inertial("4", ["0", "0", "0"]));
+    let error = urdf_error(&robot(&point));
+    assert!(matches!(error, RobotError::BadInertia { .. }), "{error:?}");
 }

@@ -3,7 +3,8 @@
 //!
 //! As in the planar model, each has one coordinate ξ and its material points sit at
 //! b(p) = b₀(p) + ψ(p) ξ in the base frame: the panel's first cantilever mode
-//! (b₀ = r + x u, ψ = φ(x) n, [`crate::panel`]) and the slosh line (b₀ = p, ψ = d). Their
+//! (b₀ = r + x u + y w + z n over the plate's length, width and thickness, ψ = φ(x) n,
+//! [`crate::panel`]) and the slosh line (b₀ = p, ψ = d). Their
 //! kinetic energy and inertia forces need only mass-weighted integrals of b₀ and ψ. Both are
 //! extra bodies on top of the URDF's base: the controller's rigid model does not know them.
 
@@ -180,12 +181,18 @@ impl BaseMode {
         }
         let material = panel.material();
         let m = ModalIntegrals::of(&material);
+        // The plate's cross-section: width W along w = u × n, thickness H along n, both
+        // centred on the beam's axis (their first moments vanish).
+        let w = u.cross(&n);
+        let section = m.mass / 12.0
+            * (panel.width.powi(2) * w * w.transpose() + panel.thickness.powi(2) * n * n.transpose());
         Ok(Self {
             mass: m.mass,
             first: m.mass * r + m.first_moment * u,
             second: m.mass * r * r.transpose()
                 + m.first_moment * (r * u.transpose() + u * r.transpose())
-                + m.second_moment * u * u.transpose(),
+                + m.second_moment * u * u.transpose()
+                + section,
             psi: m.shape * n,
             b0_psi: (m.shape * r + m.moment_shape * u) * n.transpose(),
             psi_psi: m.shape_squared * n * n.transpose(),
@@ -280,5 +287,43 @@ impl BaseMode {
     /// ½ k ξ².
     pub fn potential_energy(&self, xi: f64) -> f64 {
         0.5 * self.stiffness * xi * xi
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_panel_has_the_inertia_of_a_plate() {
+        let panel = SpatialPanel {
+            youngs_modulus: 71e9,
+            density: 2700.0,
+            length: 7.5,
+            width: 1.5,
+            thickness: 0.04,
+            root: [0.0, 0.0, 0.0],
+            along: [0.0, 1.0, 0.0],
+            deflection: [1.0, 0.0, 0.0],
+        };
+        let i = BaseMode::panel(&panel).unwrap().inertia(0.0);
+        let m = i.mass;
+        let central = i.central_rotational();
+        // A cuboid L × W × H (along y, z, x): I_x = m (L² + W²)/12, I_y = m (W² + H²)/12,
+        // I_z = m (L² + H²)/12 about its centre.
+        let (l, w, h) = (7.5f64, 1.5f64, 0.04f64);
+        let expected = [
+            m * (l * l + w * w) / 12.0,
+            m * (w * w + h * h) / 12.0,
+            m * (l * l + h * h) / 12.0,
+        ];
+        for (k, e) in expected.iter().enumerate() {
+            assert!(
+                (central[(k, k)] / e - 1.0).abs() < 1e-12,
+                "{k}: {} vs {e}",
+                central[(k, k)]
+            );
+        }
+        assert!((m - 1215.0).abs() < 1e-9);
     }
 }

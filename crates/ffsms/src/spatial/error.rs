@@ -172,4 +172,16 @@ pub enum RobotError {
     /// The appendages attached to the base are invalid.
     #[error("the base appendages: {0}")]
     Appendage(#[from] crate::ModelError),
+    /// A matrix that should be a rotation is not one.
+    #[error(
+        "{element} is not a rotation (|RᵀR − I| = {error:e}, det = {determinant}): give an orthonormal matrix with determinant +1"
+    )]
+    NotARotation {
+        /// Which matrix.
+        element: String,
+        /// The largest entry of RᵀR − I.
+        error: f64,
+        /// Its determinant.
+        determinant: f64,
+    },
 }

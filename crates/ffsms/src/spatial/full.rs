@@ -172,13 +172,14 @@ impl SpatialFullModel {
         Ok([x[self.layout.eta()], x[self.layout.eta() + 1]])
     }
 
-    /// The base attitude of a state (normalised).
+    /// The base attitude of a state, normalised (integration drifts the quaternion's norm; a
+    /// norm below 0.5 is an error).
     pub fn attitude(&self, x: &[f64]) -> Result<UnitQuaternion<f64>, ModelError> {
         self.check_state(x)?;
         let a = &x[Layout::ATTITUDE..Layout::ATTITUDE + 4];
         let q = Quaternion::new(a[0], a[1], a[2], a[3]);
-        if q.norm() < 0.5 {
-            return Err(ModelError::NonUnitQuaternion { norm: q.norm() });
+        if q.norm().is_nan() || q.norm() <= 0.5 {
+            return Err(ModelError::DegenerateAttitude { norm: q.norm() });
         }
         Ok(UnitQuaternion::from_quaternion(q))
     }
@@ -245,6 +246,11 @@ impl SpatialFullModel {
         self.speeds
             .rows_mut(6, n + 2)
             .copy_from_slice(&x[self.layout.qd()..self.layout.qd() + n + 2]);
+        for (a, mode) in self.appendages.iter().enumerate() {
+            if mode.is_none() {
+                self.speeds[6 + n + a] = 0.0;
+            }
+        }
         Ok(Assembled { attitude, system })
     }
 
@@ -345,7 +351,8 @@ impl SpatialFullModel {
     /// The total energy ½ uᵀ M u + ½ k η² + ½ k_s s² (J).
     pub fn energy(&mut self, x: &[f64]) -> Result<f64, ModelError> {
         self.assemble(x)?;
-        let kinetic = 0.5 * self.speeds.dot(&(&self.mass * &self.speeds));
+        self.rhs.gemv(1.0, &self.mass, &self.speeds, 0.0);
+        let kinetic = 0.5 * self.speeds.dot(&self.rhs);
         let eta = self.layout.eta();
         let potential: f64 = self
             .appendages
@@ -366,7 +373,8 @@ impl SpatialFullModel {
     /// inertial axes.
     pub fn momentum(&mut self, x: &[f64]) -> Result<(Vector3<f64>, Vector3<f64>), ModelError> {
         let assembled = self.assemble(x)?;
-        let h = self.mass.rows(0, 6) * &self.speeds;
+        self.rhs.gemv(1.0, &self.mass, &self.speeds, 0.0);
+        let h = &self.rhs;
         let angular = Vector3::new(h[0], h[1], h[2]);
         let linear = Vector3::new(h[3], h[4], h[5]);
         let c = assembled.system.first_moment / assembled.system.mass;
@@ -397,11 +405,14 @@ impl SpatialFullModel {
             .copy_from(&nalgebra::Vector4::new(a.w, a.i, a.j, a.k));
         x.rows_mut(Layout::Q, n).copy_from_slice(&ic.q);
         let (eta, eta_dot) = (self.layout.eta(), self.layout.eta_dot());
-        x[eta] = ic.panel.0;
-        x[eta + 1] = ic.slosh.0;
         x.rows_mut(self.layout.qd(), n).copy_from_slice(&ic.qd);
-        x[eta_dot] = ic.panel.1;
-        x[eta_dot + 1] = ic.slosh.1;
+        // An absent appendage stays at zero whatever the conditions say.
+        for (a, (xi, xi_dot)) in [ic.panel, ic.slosh].into_iter().enumerate() {
+            if self.appendages[a].is_some() {
+                x[eta + a] = xi;
+                x[eta_dot + a] = xi_dot;
+            }
+        }
         self.assemble(x.as_slice())?;
         // (I_sys) (ω_b; v_b) = (Rᵀ h_cm; 0) − M_{0r} u_r.
         let hb = ic.attitude.inverse_transform_vector(&ic.h_cm);

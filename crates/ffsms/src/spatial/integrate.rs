@@ -20,7 +20,8 @@ impl SpatialRk4 {
         }
     }
 
-    /// One step of length `dt` from (t, x), in place; `f(t, x, ẋ)` writes the derivative.
+    /// One step of length `dt` from (t, x), in place; `f(t, x, ẋ)` writes the derivative into a
+    /// slice of x's length.
     pub fn step<E>(
         &mut self,
         f: &mut impl FnMut(f64, &[f64], &mut [f64]) -> Result<(), E>,
@@ -28,6 +29,10 @@ impl SpatialRk4 {
         x: &mut [f64],
         dt: f64,
     ) -> Result<(), E> {
+        if x.len() != self.stage.len() {
+            // A state of another length: the buffers follow (this allocates once).
+            *self = Self::new(x.len());
+        }
         let [k1, k2, k3, k4] = &mut self.k;
         f(t, x, k1)?;
         for (s, (xi, k)) in self.stage.iter_mut().zip(x.iter().zip(k1.iter())) {

@@ -19,7 +19,7 @@ use nalgebra::{Cholesky, DMatrix, DVector, Dyn, OMatrix, U6, UnitQuaternion, Vec
 use super::algebra::{InertiaSolver, Motion};
 use super::error::RobotError;
 use super::robot::Robot;
-use super::tree::{Tree, TreeWorkspace, motion_of};
+use super::tree::{Tree, TreeWorkspace, motion_of, motion_vector};
 use crate::ModelError;
 
 /// H*, c_h, g_h of (1) and the base velocity at one state.
@@ -70,18 +70,6 @@ pub(crate) fn check_input(what: &'static str, values: &[f64], expected: usize) -
         return Err(ModelError::NonFinite { what });
     }
     Ok(())
-}
-
-/// A motion as (ω; v).
-fn twist_vector(m: &Motion) -> Vector6<f64> {
-    Vector6::new(
-        m.angular.x,
-        m.angular.y,
-        m.angular.z,
-        m.linear.x,
-        m.linear.y,
-        m.linear.z,
-    )
 }
 
 /// The unit quaternion of (w, x, y, z): an error if its norm differs from 1 by more than
@@ -145,7 +133,7 @@ impl SpatialReducedModel {
                 &column.fixed_rows::<3>(0).into_owned(),
                 &column.fixed_rows::<3>(3).into_owned(),
             );
-            self.w.set_column(k, &twist_vector(&twist));
+            self.w.set_column(k, &motion_vector(&twist));
         }
         self.system = Some(system);
         self.terms.h.copy_from(&self.ws.joint_inertia);
@@ -157,7 +145,7 @@ impl SpatialReducedModel {
     fn solve_system(&self, moment: &Vector3<f64>, force: &Vector3<f64>) -> Vector6<f64> {
         self.system
             .as_ref()
-            .map_or_else(Vector6::zeros, |s| twist_vector(&s.solve(moment, force)))
+            .map_or_else(Vector6::zeros, |s| motion_vector(&s.solve(moment, force)))
     }
 
     /// The reduced inertia H*(q) = H_mm − Fᵀ I_C⁻¹ F.
@@ -230,8 +218,7 @@ impl SpatialReducedModel {
     }
 
     /// The joint accelerations q̈ = H*⁻¹ (τ − c_h − g_h) into `qdd`, and the base angular
-    /// acceleration ω̇₀ (inertial axes) that goes with them, after [`Self::terms`] at the same
-    /// state.
+    /// acceleration ω̇₀ (inertial axes) that goes with them (evaluates [`Self::terms`] first).
     pub fn joint_accelerations(
         &mut self,
         attitude: &UnitQuaternion<f64>,
@@ -242,7 +229,13 @@ impl SpatialReducedModel {
         qdd: &mut [f64],
     ) -> Result<Vector3<f64>, ModelError> {
         check_input("τ", tau, self.dof())?;
-        check_input("q̈", qdd, self.dof())?;
+        if qdd.len() != self.dof() {
+            return Err(ModelError::WrongLength {
+                what: "the q̈ buffer",
+                expected: self.dof(),
+                got: qdd.len(),
+            });
+        }
         self.terms(attitude, h_cm, q, qd)?;
         self.factor.copy_from(&self.terms.h);
         let n = self.tree.dof();

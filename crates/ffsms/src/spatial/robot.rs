@@ -96,16 +96,16 @@ impl Robot {
         self.end_effector.map(|k| &self.frames[k])
     }
 
-    /// Checks what a hand-written or deserialised description could get wrong: parents
-    /// before children, unit axes, positive masses and physically valid inertia tensors,
-    /// finite numbers.
+    /// Checks what a hand-written or deserialised description could get wrong: parents that
+    /// exist and form a tree (in any order), unit axes, rotations that are rotations, positive
+    /// masses, positive definite and physically valid inertia tensors, finite numbers.
     pub fn validate(&self) -> Result<(), RobotError> {
         if self.joints.is_empty() {
             return Err(RobotError::NoJoints {
                 robot: self.name.clone(),
             });
         }
-        check_mass(&self.base_link, &self.base)?;
+        check_mass(&self.base_link, &self.base, true)?;
         for (k, joint) in self.joints.iter().enumerate() {
             if joint.parent > self.joints.len() {
                 return Err(RobotError::BadParent {
@@ -133,6 +133,10 @@ impl Robot {
                     element: format!("joint {}", joint.name),
                 });
             }
+            check_rotation(
+                &format!("joint {}: origin_rotation", joint.name),
+                &joint.origin_rotation,
+            )?;
             let norm = Vector3::from(joint.axis).norm();
             if (norm - 1.0).abs() > 1e-9 {
                 return Err(RobotError::BadAxis {
@@ -141,10 +145,21 @@ impl Robot {
                     location: None,
                 });
             }
-            check_mass(&joint.link, &joint.inertia)?;
+            check_mass(&joint.link, &joint.inertia, true)?;
         }
         self.topological_order()?;
         for frame in &self.frames {
+            let finite = frame
+                .origin_xyz
+                .iter()
+                .chain(frame.rotation.iter().flatten())
+                .all(|v| v.is_finite());
+            if !finite {
+                return Err(RobotError::NonFinite {
+                    element: format!("frame {}", frame.name),
+                });
+            }
+            check_rotation(&format!("frame {}: rotation", frame.name), &frame.rotation)?;
             if frame.body > self.joints.len() {
                 return Err(RobotError::BadParent {
                     joint: frame.name.clone(),
@@ -189,9 +204,10 @@ impl Robot {
     }
 }
 
-/// Mass > 0, finite numbers, a symmetric positive definite inertia tensor satisfying the
-/// triangle inequalities of its principal moments.
-pub(crate) fn check_mass(link: &str, m: &MassProperties) -> Result<(), RobotError> {
+/// Mass > 0, finite numbers, a symmetric inertia tensor whose principal moments satisfy the
+/// triangle inequalities and are positive (`definite`: a body the model moves) or at least
+/// zero (a URDF link before merging, e.g. a point-mass tool on a fixed joint).
+pub(crate) fn check_mass(link: &str, m: &MassProperties, definite: bool) -> Result<(), RobotError> {
     let finite = std::iter::once(&m.mass)
         .chain(&m.com)
         .chain(m.inertia.iter().flatten())
@@ -220,14 +236,32 @@ pub(crate) fn check_mass(link: &str, m: &MassProperties) -> Result<(), RobotErro
     let mut moments: Vec<f64> = i.symmetric_eigenvalues().iter().copied().collect();
     moments.sort_by(f64::total_cmp);
     let scale = moments[2].abs().max(f64::MIN_POSITIVE);
-    if moments[0] <= 1e-12 * scale || moments[0] + moments[1] < moments[2] * (1.0 - 1e-9) {
+    let floor = if definite { 1e-12 * scale } else { -1e-12 * scale };
+    if moments[0] <= floor || moments[0] + moments[1] < moments[2] * (1.0 - 1e-9) {
         return Err(RobotError::BadInertia {
             link: link.to_string(),
             reason: format!(
-                "its principal moments {:.6e}, {:.6e}, {:.6e} kg m² must be positive and each at most the sum of the other two",
-                moments[0], moments[1], moments[2]
+                "its principal moments {:.6e}, {:.6e}, {:.6e} kg m² must be {} and each at most the sum of the other two",
+                moments[0],
+                moments[1],
+                moments[2],
+                if definite { "positive" } else { "non-negative" }
             ),
             location: None,
+        });
+    }
+    Ok(())
+}
+
+/// A rotation matrix: orthonormal to 1e-9 with determinant +1.
+fn check_rotation(element: &str, r: &[[f64; 3]; 3]) -> Result<(), RobotError> {
+    let m = Matrix3::from_fn(|i, j| r[i][j]);
+    let error = (m.transpose() * m - Matrix3::identity()).abs().max();
+    if error > 1e-9 || m.determinant() < 0.0 {
+        return Err(RobotError::NotARotation {
+            element: element.to_string(),
+            error,
+            determinant: m.determinant(),
         });
     }
     Ok(())

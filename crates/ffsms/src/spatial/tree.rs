@@ -80,6 +80,18 @@ pub(crate) fn inertia_matrix(i: &SpatialInertia) -> Matrix6<f64> {
     m
 }
 
+/// A motion as (ω; v).
+pub(crate) fn motion_vector(m: &Motion) -> Vector6<f64> {
+    Vector6::new(
+        m.angular.x,
+        m.angular.y,
+        m.angular.z,
+        m.linear.x,
+        m.linear.y,
+        m.linear.z,
+    )
+}
+
 /// (ω; v) as a motion.
 pub(crate) fn motion_of(v: &Vector6<f64>) -> Motion {
     Motion::new(

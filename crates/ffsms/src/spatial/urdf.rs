@@ -14,7 +14,7 @@ use std::collections::HashMap;
 use nalgebra::{Matrix3, Vector3};
 use quick_xml::events::Event;
 
-use super::algebra::{MassProperties, rpy_rotation, skew};
+use super::algebra::{MassProperties, SpatialInertia, rpy_rotation};
 use super::error::{Location, RobotError};
 use super::robot::{Frame, Joint, Robot};
 
@@ -144,33 +144,14 @@ struct Placement {
     origin: Vector3<f64>,
 }
 
-/// Mass, first moment and inertia about the body frame's origin, accumulated over the
-/// links welded into one body.
-#[derive(Debug, Clone, Copy, Default)]
-struct Accumulated {
-    mass: f64,
-    first_moment: Vector3<f64>,
-    rotational: Matrix3<f64>,
-}
-
-impl Accumulated {
-    fn add(&mut self, mass: f64, com: &Vector3<f64>, inertia_com: &Matrix3<f64>) {
-        let c = skew(com);
-        self.mass += mass;
-        self.first_moment += mass * com;
-        self.rotational += inertia_com - mass * c * c;
-    }
-
-    fn properties(&self) -> MassProperties {
-        let com = self.first_moment / self.mass;
-        let c = skew(&com);
-        let central = self.rotational + self.mass * c * c;
-        let central = (central + central.transpose()) / 2.0;
-        MassProperties {
-            mass: self.mass,
-            com: com.into(),
-            inertia: std::array::from_fn(|i| std::array::from_fn(|j| central[(i, j)])),
-        }
+/// The mass properties of the links welded into one body, about the body frame's origin.
+fn properties(body: &SpatialInertia) -> MassProperties {
+    let central = body.central_rotational();
+    let central = (central + central.transpose()) / 2.0;
+    MassProperties {
+        mass: body.mass,
+        com: (body.first_moment / body.mass).into(),
+        inertia: std::array::from_fn(|i| std::array::from_fn(|j| central[(i, j)])),
     }
 }
 
@@ -296,7 +277,7 @@ impl<'a> Builder<'a> {
             com: inertial.origin.xyz.0,
             inertia: std::array::from_fn(|a| std::array::from_fn(|b| tensor[(a, b)])),
         };
-        super::robot::check_mass(name, &props).map_err(|e| match e {
+        super::robot::check_mass(name, &props, false).map_err(|e| match e {
             RobotError::NonPositiveMass { link, mass, .. } => {
                 RobotError::NonPositiveMass { link, mass, location }
             }
@@ -326,7 +307,7 @@ impl<'a> Builder<'a> {
             .enumerate()
             .map(|(k, j)| (j.name.as_str(), k + 1))
             .collect();
-        let mut bodies = vec![Accumulated::default(); movable.len() + 1];
+        let mut bodies = vec![SpatialInertia::default(); movable.len() + 1];
         let mut joints: Vec<Option<Joint>> = vec![None; movable.len()];
         let mut frames = Vec::new();
         let mut leaf_frame = None;
@@ -343,11 +324,11 @@ impl<'a> Builder<'a> {
         while let Some((link, at)) = stack.pop() {
             visited.insert(link);
             let (mass, com, inertia) = self.inertial(link)?;
-            bodies[at.body].add(
+            bodies[at.body] = bodies[at.body].plus(&SpatialInertia::from_com(
                 mass,
                 &(at.origin + at.rotation * com),
                 &(at.rotation * inertia * at.rotation.transpose()),
-            );
+            ));
             let children = self.children.get(link).map(Vec::as_slice).unwrap_or_default();
             if at.welded {
                 frames.push(Frame {
@@ -393,7 +374,7 @@ impl<'a> Builder<'a> {
                                 std::array::from_fn(|j| rotation[(i, j)])
                             }),
                             axis: (axis / norm).into(),
-                            inertia: bodies[0].properties(),
+                            inertia: properties(&bodies[0]),
                         });
                         stack.push((
                             child,
@@ -423,7 +404,7 @@ impl<'a> Builder<'a> {
             .zip(&bodies[1..])
             .map(|(j, body)| {
                 j.map(|mut joint| {
-                    joint.inertia = body.properties();
+                    joint.inertia = properties(body);
                     joint
                 })
             })
@@ -434,7 +415,7 @@ impl<'a> Builder<'a> {
         let robot = Robot {
             name: self.urdf.name.clone(),
             base_link: self.root.to_string(),
-            base: bodies[0].properties(),
+            base: properties(&bodies[0]),
             joints,
             frames,
             end_effector: leaf_frame,
