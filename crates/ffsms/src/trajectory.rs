@@ -58,33 +58,14 @@ impl Trajectory {
         self.q_fin
     }
 
-    /// The coefficients a₀ … a₅ of (41): s(0) = 0, s(T) = 1, ṡ = s̈ = 0 at both ends give
-    /// a₀ = a₁ = a₂ = 0, a₃ = 10/T³, a₄ = −15/T⁴, a₅ = 6/T⁵.
+    /// The coefficients a₀ … a₅ of (41), see [`quintic_coefficients`].
     pub fn coefficients(&self) -> [f64; 6] {
-        let t = self.duration;
-        [
-            0.0,
-            0.0,
-            0.0,
-            10.0 / t.powi(3),
-            -15.0 / t.powi(4),
-            6.0 / t.powi(5),
-        ]
+        quintic_coefficients(self.duration)
     }
 
-    /// (s, ṡ, s̈) of (41) at time t; held at (0, 0, 0) before 0 and (1, 0, 0) after T.
+    /// (s, ṡ, s̈) of (41) at time t, see [`quintic_path_parameter`].
     pub fn path_parameter(&self, t: f64) -> (f64, f64, f64) {
-        if t <= 0.0 {
-            return (0.0, 0.0, 0.0);
-        }
-        if t >= self.duration {
-            return (1.0, 0.0, 0.0);
-        }
-        let a = self.coefficients();
-        let s = a[3] * t.powi(3) + a[4] * t.powi(4) + a[5] * t.powi(5);
-        let sd = 3.0 * a[3] * t * t + 4.0 * a[4] * t.powi(3) + 5.0 * a[5] * t.powi(4);
-        let sdd = 6.0 * a[3] * t + 12.0 * a[4] * t * t + 20.0 * a[5] * t.powi(3);
-        (s, sd, sdd)
+        quintic_path_parameter(self.duration, t)
     }
 
     /// q_d, q̇_d, q̈_d of (40) at time t.
@@ -102,5 +83,79 @@ impl Trajectory {
     /// constant acceleration a zero-order-held torque can realise over the interval.
     pub fn mean_acceleration(&self, t: f64, h: f64) -> Vector2<f64> {
         (self.desired(t + h).qd - self.desired(t).qd) / h
+    }
+}
+
+/// The coefficients a₀ … a₅ of (41) for a duration T: s(0) = 0, s(T) = 1, ṡ = s̈ = 0 at both
+/// ends give a₀ = a₁ = a₂ = 0, a₃ = 10/T³, a₄ = −15/T⁴, a₅ = 6/T⁵.
+pub fn quintic_coefficients(duration: f64) -> [f64; 6] {
+    let t = duration;
+    [
+        0.0,
+        0.0,
+        0.0,
+        10.0 / t.powi(3),
+        -15.0 / t.powi(4),
+        6.0 / t.powi(5),
+    ]
+}
+
+/// (s, ṡ, s̈) of (41) at time t for a duration T; held at (0, 0, 0) before 0 and (1, 0, 0)
+/// after T.
+pub fn quintic_path_parameter(duration: f64, t: f64) -> (f64, f64, f64) {
+    if t <= 0.0 {
+        return (0.0, 0.0, 0.0);
+    }
+    if t >= duration {
+        return (1.0, 0.0, 0.0);
+    }
+    let a = quintic_coefficients(duration);
+    let s = a[3] * t.powi(3) + a[4] * t.powi(4) + a[5] * t.powi(5);
+    let sd = 3.0 * a[3] * t * t + 4.0 * a[4] * t.powi(3) + 5.0 * a[5] * t.powi(4);
+    let sdd = 6.0 * a[3] * t + 12.0 * a[4] * t * t + 20.0 * a[5] * t.powi(3);
+    (s, sd, sdd)
+}
+
+/// The trajectory (40)–(41) for N joints: a straight line in joint space from `q_in` to
+/// `q_fin` timed by the quintic, for the spatial robots of [`crate::spatial`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointTrajectory {
+    q_in: Vec<f64>,
+    q_fin: Vec<f64>,
+    duration: f64,
+}
+
+impl JointTrajectory {
+    /// From `q_in` to `q_fin` (rad, the same length) over `duration` (s): `None` if the
+    /// lengths differ, a value is not finite or the duration is not positive and finite.
+    pub fn new(q_in: &[f64], q_fin: &[f64], duration: f64) -> Option<Self> {
+        let finite = q_in.iter().chain(q_fin).all(|v| v.is_finite());
+        (q_in.len() == q_fin.len() && finite && duration.is_finite() && duration > 0.0).then(|| Self {
+            q_in: q_in.to_vec(),
+            q_fin: q_fin.to_vec(),
+            duration,
+        })
+    }
+
+    /// N.
+    pub fn dof(&self) -> usize {
+        self.q_in.len()
+    }
+
+    /// T (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+
+    /// q_d, q̇_d, q̈_d at time t into the three slices (each of length N; extra entries are
+    /// left alone).
+    pub fn desired_into(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        let (s, sd, sdd) = quintic_path_parameter(self.duration, t);
+        for k in 0..self.dof().min(q.len()).min(qd.len()).min(qdd.len()) {
+            let dq = self.q_fin[k] - self.q_in[k];
+            q[k] = self.q_in[k] + s * dq;
+            qd[k] = sd * dq;
+            qdd[k] = sdd * dq;
+        }
     }
 }

@@ -77,5 +77,36 @@ fn step(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, step);
+/// MB-PD for SPART's 7-DOF arm (the spatial reduced model inside).
+fn spatial_step(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/spart_7dof.urdf");
+    let robot = ffsms::spatial::Robot::from_urdf_file(&path).unwrap();
+    let mut law = runtime::SpatialMbPdLaw::new(
+        &robot,
+        &[4.0; 7],
+        &[4.0; 7],
+        nalgebra::Vector3::new(2.0, -1.5, 3.0),
+    )
+    .unwrap();
+    let (q, qd) = (
+        [0.3, -0.5, 0.7, 1.1, -0.4, 0.9, -1.2],
+        [0.05, -0.04, 0.03, 0.06, -0.02, 0.07, -0.05],
+    );
+    let m = runtime::SpatialMeasurement {
+        q: &q,
+        qd: &qd,
+        attitude: nalgebra::UnitQuaternion::from_euler_angles(0.2, -0.1, 0.4),
+    };
+    let (q_d, qd_d, qdd_d) = ([0.31; 7], [0.0; 7], [0.01; 7]);
+    let r = runtime::SpatialReference {
+        q: &q_d,
+        qd: &qd_d,
+        qdd: &qdd_d,
+    };
+    c.bench_function("spatial_mbpd_step_n7", |b| {
+        b.iter(|| law.step(black_box(&m), black_box(&r)).map(|t| t[0]))
+    });
+}
+
+criterion_group!(benches, step, spatial_step);
 criterion_main!(benches);

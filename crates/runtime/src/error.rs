@@ -7,6 +7,9 @@ use thiserror::Error;
 /// Why a control law could not be built from its data.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum RuntimeError {
+    /// The robot description of a spatial law is invalid.
+    #[error("the robot description is invalid")]
+    Robot(#[from] ffsms::spatial::RobotError),
     /// A gain diagonal has the wrong number of entries.
     #[error("{name} has {found} diagonal entries, but the arm has {expected} joints")]
     GainCount {

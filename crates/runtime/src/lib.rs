@@ -1,4 +1,5 @@
-//! The control laws as they would run on board, for the planar two-joint arm of the paper.
+//! The control laws as they would run on board, for the planar two-joint arm of the paper and
+//! (MB-PD) for spatial robots with N joints.
 //!
 //! * [`MbPdLaw`]: the model-based PD (computed-torque) law (4)–(5).
 //! * [`MbPdHinfLaw`]: the MB-PD law with the H∞ term (12), the continuous H∞ controller
@@ -6,6 +7,8 @@
 //! * [`CartesianMbPdLaw`], [`CartesianMbPdHinfLaw`]: the same laws with the error in
 //!   end-effector coordinates, through the Cartesian form (2)–(3) and the generalized
 //!   Jacobian; their own `step` returns [`SingularJacobian`] near singularities.
+//! * [`SpatialMbPdLaw`]: MB-PD for a spatial robot with N joints ([`ffsms::spatial`]), with the
+//!   measured base attitude as an input.
 //! * [`LpvHinfLaw`]: the LPV/H∞ law (34)–(39), vertex H∞ controllers blended at every sample
 //!   by the [`polytopic_coordinates`] (37)–(38) of the reduced scheduling parameters θ that a
 //!   [`SchedulingMap`] computes from ρ₁…ρ₈ of (48), the blend discretised by backward Euler.
@@ -28,6 +31,7 @@ mod lpv_hinf;
 mod mbpd;
 mod mbpd_hinf;
 mod nominal;
+mod spatial_mbpd;
 
 pub use cartesian::{
     CartesianMbPdHinfLaw, CartesianMbPdLaw, CartesianMeasurement, CartesianReference, SingularJacobian,
@@ -41,3 +45,4 @@ pub use lti::polytope::polytopic_coordinates;
 pub use mbpd::MbPdLaw;
 pub use mbpd_hinf::MbPdHinfLaw;
 pub use nominal::{CoriolisTerm, NominalModel, PdGains};
+pub use spatial_mbpd::{SpatialMbPdLaw, SpatialMeasurement, SpatialReference};

@@ -43,10 +43,16 @@ impl PdGains {
 }
 
 fn diagonal(name: &'static str, values: &[f64]) -> Result<Vector2<f64>, RuntimeError> {
-    if values.len() != JOINTS {
+    check_diagonal(name, values, JOINTS)?;
+    Ok(Vector2::new(values[0], values[1]))
+}
+
+/// A gain diagonal with one positive finite entry for each of `joints` joints.
+pub(crate) fn check_diagonal(name: &'static str, values: &[f64], joints: usize) -> Result<(), RuntimeError> {
+    if values.len() != joints {
         return Err(RuntimeError::GainCount {
             name,
-            expected: JOINTS,
+            expected: joints,
             found: values.len(),
         });
     }
@@ -57,7 +63,7 @@ fn diagonal(name: &'static str, values: &[f64]) -> Result<Vector2<f64>, RuntimeE
     {
         return Err(RuntimeError::Gain { name, index, value });
     }
-    Ok(Vector2::new(values[0], values[1]))
+    Ok(())
 }
 
 /// Whether the law evaluates ĉ_h in (4), or sets ĉ_h = 0 to save computation as Section

@@ -170,3 +170,35 @@ fn cartesian_step_does_not_allocate() {
     assert!(checksum.is_finite());
     assert_eq!(during, 0, "{during} allocations in 2000 Cartesian steps");
 }
+
+#[test]
+fn spatial_mbpd_step_does_not_allocate() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/spart_7dof.urdf");
+    let robot = ffsms::spatial::Robot::from_urdf_file(&path).unwrap();
+    let mut law = runtime::SpatialMbPdLaw::new(
+        &robot,
+        &[4.0; 7],
+        &[4.0; 7],
+        nalgebra::Vector3::new(2.0, -1.5, 3.0),
+    )
+    .unwrap();
+    let q = [0.3, -0.5, 0.7, 1.1, -0.4, 0.9, -1.2];
+    let qd = [0.05, -0.04, 0.03, 0.06, -0.02, 0.07, -0.05];
+    let m = runtime::SpatialMeasurement {
+        q: &q,
+        qd: &qd,
+        attitude: nalgebra::UnitQuaternion::from_euler_angles(0.2, -0.1, 0.4),
+    };
+    let r = runtime::SpatialReference {
+        q: &[0.31; 7],
+        qd: &[0.0; 7],
+        qdd: &[0.01; 7],
+    };
+    let mut checksum = 0.0;
+    let before = allocations();
+    for _ in 0..1000 {
+        checksum += law.step(&m, &r).unwrap()[0];
+    }
+    assert_eq!(allocations() - before, 0);
+    assert!(checksum.is_finite());
+}

@@ -1,0 +1,109 @@
+//! The model-based PD law (4)–(5) for a spatial free-floating robot with N joints.
+
+use ffsms::ModelError;
+use ffsms::nalgebra::{DVector, UnitQuaternion, Vector3};
+use ffsms::spatial::{Robot, SpatialReducedModel};
+
+use crate::RuntimeError;
+use crate::nominal::check_diagonal;
+
+/// One sample of a spatial robot's measurement: joint angles and rates (URDF order) and the
+/// base attitude (base → inertial), which c_h and g_h need when h_cm ≠ 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpatialMeasurement<'a> {
+    /// q (rad).
+    pub q: &'a [f64],
+    /// q̇ (rad/s).
+    pub qd: &'a [f64],
+    /// The measured base attitude.
+    pub attitude: UnitQuaternion<f64>,
+}
+
+/// The desired joint motion at one sample, q_d, q̇_d, q̈_d of (5), N entries each.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpatialReference<'a> {
+    /// q_d (rad).
+    pub q: &'a [f64],
+    /// q̇_d (rad/s).
+    pub qd: &'a [f64],
+    /// q̈_d (rad/s²).
+    pub qdd: &'a [f64],
+}
+
+/// MB-PD for N joints: τ = Ĥ*(q) u + ĉ_h + ĝ_h (4) with u = q̈_d + K_D (q̇_d − q̇) + K_P (q_d − q)
+/// (5), on the nominal spatial model at the angular momentum h_cm the law is given. On that
+/// model each joint's error obeys ë + K_D ė + K_P e = 0. Nothing in `step` allocates.
+#[derive(Debug, Clone)]
+pub struct SpatialMbPdLaw {
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+    h_cm: Vector3<f64>,
+    model: SpatialReducedModel,
+    u: DVector<f64>,
+    tau: DVector<f64>,
+}
+
+impl SpatialMbPdLaw {
+    /// The law for `robot` (its nominal parameters), with the diagonals of K_P and K_D (one
+    /// positive entry per joint) and the angular momentum h_cm (inertial axes, N m s).
+    pub fn new(robot: &Robot, kp: &[f64], kd: &[f64], h_cm: Vector3<f64>) -> Result<Self, RuntimeError> {
+        let model = SpatialReducedModel::new(robot)?;
+        let n = model.dof();
+        check_diagonal("K_P", kp, n)?;
+        check_diagonal("K_D", kd, n)?;
+        if let Some(&value) = h_cm.iter().find(|v| !v.is_finite()) {
+            return Err(RuntimeError::NonFinite { what: "h_cm", value });
+        }
+        Ok(Self {
+            kp: kp.to_vec(),
+            kd: kd.to_vec(),
+            h_cm,
+            model,
+            u: DVector::zeros(n),
+            tau: DVector::zeros(n),
+        })
+    }
+
+    /// N.
+    pub fn dof(&self) -> usize {
+        self.model.dof()
+    }
+
+    /// The joint torques τ (N m) for this sample. Wrong lengths and non-finite values are
+    /// errors (the model's), not panics.
+    pub fn step(
+        &mut self,
+        measurement: &SpatialMeasurement<'_>,
+        reference: &SpatialReference<'_>,
+    ) -> Result<&[f64], ModelError> {
+        let n = self.dof();
+        for (what, values) in [
+            ("q_d", reference.q),
+            ("q̇_d", reference.qd),
+            ("q̈_d", reference.qdd),
+        ] {
+            if values.len() != n {
+                return Err(ModelError::WrongLength {
+                    what,
+                    expected: n,
+                    got: values.len(),
+                });
+            }
+        }
+        let terms = self
+            .model
+            .terms(&measurement.attitude, &self.h_cm, measurement.q, measurement.qd)?;
+        for k in 0..n {
+            let e = reference.q[k] - measurement.q[k];
+            let e_dot = reference.qd[k] - measurement.qd[k];
+            self.u[k] = reference.qdd[k] + self.kd[k] * e_dot + self.kp[k] * e;
+        }
+        self.tau.copy_from(&terms.c_h);
+        self.tau += &terms.g_h;
+        self.tau.gemv(1.0, &terms.h, &self.u, 1.0);
+        if self.tau.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFinite { what: "the torques" });
+        }
+        Ok(self.tau.as_slice())
+    }
+}
