@@ -126,11 +126,28 @@ pub struct JointTrajectory {
 }
 
 impl JointTrajectory {
-    /// From `q_in` to `q_fin` (rad, the same length) over `duration` (s): `None` if the
-    /// lengths differ, a value is not finite or the duration is not positive and finite.
-    pub fn new(q_in: &[f64], q_fin: &[f64], duration: f64) -> Option<Self> {
-        let finite = q_in.iter().chain(q_fin).all(|v| v.is_finite());
-        (q_in.len() == q_fin.len() && finite && duration.is_finite() && duration > 0.0).then(|| Self {
+    /// From `q_in` to `q_fin` (rad, the same length) over `duration` (s, positive).
+    pub fn new(q_in: &[f64], q_fin: &[f64], duration: f64) -> Result<Self, crate::ModelError> {
+        if q_fin.len() != q_in.len() {
+            return Err(crate::ModelError::WrongLength {
+                what: "q_fin",
+                expected: q_in.len(),
+                got: q_fin.len(),
+            });
+        }
+        if q_in.iter().chain(q_fin).any(|v| !v.is_finite()) {
+            return Err(crate::ModelError::NonFinite {
+                what: "q_in or q_fin",
+            });
+        }
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(crate::ModelError::InvalidParameter {
+                name: "duration".into(),
+                value: duration,
+                reason: "must be finite and positive",
+            });
+        }
+        Ok(Self {
             q_in: q_in.to_vec(),
             q_fin: q_fin.to_vec(),
             duration,
@@ -157,5 +174,30 @@ impl JointTrajectory {
             qd[k] = sd * dq;
             qdd[k] = sdd * dq;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_joint_trajectory_is_the_planar_one_joint_by_joint() {
+        let planar = Trajectory::paper(20.0);
+        let (q_in, q_fin) = (planar.start(), planar.end());
+        let joints = JointTrajectory::new(q_in.as_slice(), q_fin.as_slice(), 20.0).unwrap();
+        let (mut q, mut qd, mut qdd) = ([0.0; 2], [0.0; 2], [0.0; 2]);
+        for t in [-1.0, 0.0, 3.3, 10.0, 19.9, 25.0] {
+            joints.desired_into(t, &mut q, &mut qd, &mut qdd);
+            let d = planar.desired(t);
+            assert_eq!((q, qd, qdd), (d.q.into(), d.qd.into(), d.qdd.into()));
+        }
+    }
+
+    #[test]
+    fn bad_joint_trajectories_are_errors() {
+        assert!(JointTrajectory::new(&[0.0; 3], &[0.0; 2], 1.0).is_err());
+        assert!(JointTrajectory::new(&[0.0, f64::NAN], &[0.0; 2], 1.0).is_err());
+        assert!(JointTrajectory::new(&[0.0; 2], &[0.0; 2], 0.0).is_err());
     }
 }
