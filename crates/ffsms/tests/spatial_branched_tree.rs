@@ -9,12 +9,12 @@
 mod spatial_common;
 mod spatial_identities_common;
 
-use ffsms::nalgebra::{DVector, Matrix3, Vector3};
+use ffsms::nalgebra::{Matrix3, Vector3};
 use ffsms::spatial::{
     BaseAppendages, Robot, SpatialFullModel, SpatialInitialConditions, SpatialReducedModel,
 };
 use spatial_common::{attitude_matrix, pose, rel, rel_max, rng, rodrigues};
-use spatial_identities_common::{Worst, case};
+use spatial_identities_common::{Worst, case, record_end_effector};
 
 /// URDF's rpy written out: R_z(yaw) R_y(pitch) R_x(roll).
 fn rpy(r: f64, p: f64, y: f64) -> Matrix3<f64> {
@@ -279,29 +279,14 @@ fn branched_out_of_order_tree_with_fixed_joints() {
                 .generalized_jacobian(&c.attitude, &c.h_cm, &c.q)
                 .unwrap()
                 .clone();
-            let (p_e, _) = p.frame(frame);
-            let qd = DVector::from_column_slice(&c.qd);
-            let v = &jac.linear * &qd + jac.drift_linear;
-            let w = &jac.angular * &qd + jac.drift_angular;
-            let v_ref = p.point_velocity(frame.body, &p_e, &reference.omega0, &reference.v0, &c.qd);
-            let w_ref = p.angular_velocity(frame.body, &reference.omega0, &c.qd);
-            worst.record(
-                "J* qd + drift vs v_E",
-                rel(v.as_slice(), v_ref.as_slice()),
-                1e-12,
-                &ctx,
-            );
-            worst.record(
-                "J*_w qd + drift vs omega_E",
-                rel(w.as_slice(), w_ref.as_slice()),
-                1e-12,
-                &ctx,
-            );
-            let position = p_e - p.centre_of_mass();
-            worst.record(
-                "EE position vs p_E - C",
-                rel(jac.position.as_slice(), position.as_slice()),
-                1e-13,
+            record_end_effector(
+                &mut worst,
+                &p,
+                frame,
+                &jac,
+                &reference.omega0,
+                &reference.v0,
+                &c.qd,
                 &ctx,
             );
         }

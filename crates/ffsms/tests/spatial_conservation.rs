@@ -111,6 +111,8 @@ fn the_rigid_arm_conserves_momentum_and_balances_energy() {
         "rigid: |p| ≤ {:.2e} kg m/s, |Δh|/|h| ≤ {:.2e}, energy residual {:.2e} (work {:.4} J)",
         r.linear, r.angular_drift, r.energy_residual, r.work
     );
+    // Zero by construction (the state carries v_cm, v̇_cm = 0): this guards the momentum
+    // bookkeeping; the base translation itself is checked in spatial_jacobian.rs.
     assert!(r.linear <= 1e-12);
     assert!(r.angular_drift <= 1e-9);
     assert!(r.energy_residual <= 1e-8);

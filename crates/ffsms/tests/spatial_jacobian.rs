@@ -11,7 +11,7 @@ mod spatial_identities_common;
 use ffsms::nalgebra::{DVector, Vector3};
 use ffsms::spatial::{BaseAppendages, SpatialFullModel, SpatialInitialConditions, SpatialReducedModel};
 use spatial_common::{attitude_matrix, pose, quaternion_matrix, rel, rng, spart};
-use spatial_identities_common::{N, Worst, case};
+use spatial_identities_common::{N, Worst, case, record_end_effector};
 
 #[test]
 fn generalized_jacobian_gives_the_reference_end_effector_velocity() {
@@ -24,36 +24,13 @@ fn generalized_jacobian_gives_the_reference_end_effector_velocity() {
         let c = case(&mut r, N);
         let ctx = || format!("q = {:?}, qd = {:?}, h = {:?}", c.q, c.qd, c.h_cm);
         let p = pose(&robot, &attitude_matrix(&c.attitude), &c.r0, &c.q);
-        let (p_e, _) = p.frame(&ee);
         let j = model
             .generalized_jacobian(&c.attitude, &c.h_cm, &c.q)
             .unwrap()
             .clone();
         let t = model.terms(&c.attitude, &c.h_cm, &c.q, &c.qd).unwrap().clone();
-        let qd = DVector::from_column_slice(&c.qd);
-        let v = &j.linear * &qd + j.drift_linear;
-        let w = &j.angular * &qd + j.drift_angular;
-        let v_ref = p.point_velocity(ee.body, &p_e, &t.omega0, &t.v0, &c.qd);
-        let w_ref = p.angular_velocity(ee.body, &t.omega0, &c.qd);
-        worst.record(
-            "J* qd + drift vs v_E",
-            rel(v.as_slice(), v_ref.as_slice()),
-            1e-12,
-            &ctx,
-        );
-        worst.record(
-            "J*_w qd + drift vs omega_E",
-            rel(w.as_slice(), w_ref.as_slice()),
-            1e-12,
-            &ctx,
-        );
-        let position = p_e - p.centre_of_mass();
-        worst.record(
-            "position vs p_E - C",
-            rel(j.position.as_slice(), position.as_slice()),
-            1e-13,
-            &ctx,
-        );
+        record_end_effector(&mut worst, &p, &ee, &j, &t.omega0, &t.v0, &c.qd, &ctx);
+        let (p_e, _) = p.frame(&ee);
         // Column by column (h_cm = 0, unit rates) and the drift alone (q̇ = 0), with the
         // reference's own base velocity.
         for k in 0..N {

@@ -6,9 +6,10 @@
 
 #![allow(dead_code)]
 
-use ffsms::nalgebra::{UnitQuaternion, Vector3};
+use ffsms::nalgebra::{DVector, UnitQuaternion, Vector3};
+use ffsms::spatial::{Frame, SpatialJacobian};
 
-use crate::spatial_common::{attitude, syms, vec3};
+use crate::spatial_common::{Pose, attitude, rel, syms, vec3};
 
 /// A random state of SPART's arm.
 pub struct Case {
@@ -52,3 +53,43 @@ impl Worst {
 }
 
 pub const N: usize = 7;
+
+/// Records J* q̇ + drift against the reference's velocity and angular velocity of `frame`
+/// (with the base moving at ω₀, v₀), and J*'s position against p_E − C.
+#[allow(clippy::too_many_arguments)]
+pub fn record_end_effector(
+    worst: &mut Worst,
+    p: &Pose,
+    frame: &Frame,
+    jac: &SpatialJacobian,
+    omega0: &Vector3<f64>,
+    v0: &Vector3<f64>,
+    qd: &[f64],
+    ctx: &dyn Fn() -> String,
+) {
+    let (p_e, _) = p.frame(frame);
+    let rates = DVector::from_column_slice(qd);
+    let v = &jac.linear * &rates + jac.drift_linear;
+    let w = &jac.angular * &rates + jac.drift_angular;
+    let v_ref = p.point_velocity(frame.body, &p_e, omega0, v0, qd);
+    let w_ref = p.angular_velocity(frame.body, omega0, qd);
+    worst.record(
+        "J* qd + drift vs v_E",
+        rel(v.as_slice(), v_ref.as_slice()),
+        1e-12,
+        ctx,
+    );
+    worst.record(
+        "J*_w qd + drift vs omega_E",
+        rel(w.as_slice(), w_ref.as_slice()),
+        1e-12,
+        ctx,
+    );
+    let position = p_e - p.centre_of_mass();
+    worst.record(
+        "EE position vs p_E - C",
+        rel(jac.position.as_slice(), position.as_slice()),
+        1e-13,
+        ctx,
+    );
+}
