@@ -32,7 +32,11 @@ impl Robot {
     pub fn from_urdf(text: &str) -> Result<Self, RobotError> {
         let outline = Outline::scan(text)?;
         let urdf = urdf_rs::read_from_string(text).map_err(|e| RobotError::Xml {
-            message: e.to_string(),
+            message: format!(
+                "{e}: an element or attribute URDF requires is missing or malformed; check each <link> \
+                 and <joint> against the URDF format (e.g. <mass value=\"…\"/>, <inertia ixx=\"…\" … izz=\"…\"/>, \
+                 <parent link=\"…\"/>, <child link=\"…\"/>)"
+            ),
         })?;
         Builder::new(&urdf, &outline)?.build()
     }
