@@ -14,6 +14,7 @@ mod inspect;
 mod model;
 mod model_spatial;
 mod simulate;
+mod simulate_spatial;
 mod synth_cmd;
 
 /// A spinner showing the current step of a long synthesis, on a terminal only and not with

@@ -1,7 +1,9 @@
-//! `cargo xtask simulate CONTROLLER.ron [--duration S] [--h-cm H] [--ideal] [--seed N]
-//! [--control-rate HZ] --csv FILE`. The duration and the rate are checked (positive, finite,
-//! at most `sim::run::MAX_SAMPLES` control samples) before anything is allocated, and the CSV
-//! is written to a temporary file renamed into place, so a failed run leaves no CSV.
+//! `cargo xtask simulate CONTROLLER.ron [--scenario FILE] [--duration S] [--h-cm H] [--ideal]
+//! [--seed N] [--control-rate HZ] --csv FILE`, and with a spatial scenario (one that names a
+//! robot) `[--q-in Q1,…] [--q-fin Q1,…] [--h-cm HX,HY,HZ]` ([`crate::simulate_spatial`]). The
+//! duration and the rate are checked (positive, finite, at most `sim::run::MAX_SAMPLES`
+//! control samples) before anything is allocated, and the CSV is written to a temporary file
+//! renamed into place, so a failed run leaves no CSV.
 
 use std::path::PathBuf;
 
@@ -11,46 +13,77 @@ use sim::metrics::Metrics;
 use sim::run::{RunOptions, Setup};
 use sim::scenario::Scenario;
 
+use crate::model::Numbers;
+
 /// Arguments of `simulate`.
 #[derive(clap::Args)]
 pub struct Args {
     /// The controller file.
-    controller: PathBuf,
+    pub(crate) controller: PathBuf,
     /// The scenario file.
     #[arg(long, default_value = "designs/scenario.ron")]
-    scenario: PathBuf,
+    pub(crate) scenario: PathBuf,
     /// T of the trajectory and the run (s), instead of the scenario's.
     #[arg(long, allow_negative_numbers = true)]
-    duration: Option<f64>,
-    /// Angular momentum h_cm (N m s) of the plant and the law, instead of the scenario's.
-    #[arg(long, allow_negative_numbers = true)]
-    h_cm: Option<f64>,
+    pub(crate) duration: Option<f64>,
+    /// Angular momentum h_cm (N m s) of the plant and the law, instead of the scenario's: one
+    /// value (planar, normal to the plane) or HX,HY,HZ in inertial axes (spatial scenario).
+    #[arg(long = "h-cm", value_name = "H", allow_hyphen_values = true)]
+    pub(crate) h_cm: Option<Numbers>,
+    /// Spatial scenario: q_in of the quintic (rad, one per joint), instead of the scenario's.
+    #[arg(long = "q-in", value_name = "Q1,…,QN", allow_hyphen_values = true)]
+    pub(crate) q_in: Option<Numbers>,
+    /// Spatial scenario: q_fin (rad, one per joint), instead of the scenario's.
+    #[arg(long = "q-fin", value_name = "Q1,…,QN", allow_hyphen_values = true)]
+    pub(crate) q_fin: Option<Numbers>,
     /// The true plant is the controller's model: no uncertainty, no noise, no panel, no slosh,
     /// ĉ_h included.
     #[arg(long)]
-    ideal: bool,
+    pub(crate) ideal: bool,
     /// Uncertainty and noise draw: the scenario's seeds plus N (0: the scenario as written).
     #[arg(long, default_value_t = 0)]
-    seed: u64,
+    pub(crate) seed: u64,
     /// Control rate (Hz), instead of the scenario's.
     #[arg(long, allow_negative_numbers = true)]
-    control_rate: Option<f64>,
+    pub(crate) control_rate: Option<f64>,
     /// Where to write the time series (CSV, SI units and radians).
     #[arg(long)]
-    csv: PathBuf,
+    pub(crate) csv: PathBuf,
     /// Print the metrics as JSON.
     #[arg(long)]
-    json: bool,
+    pub(crate) json: bool,
 }
 
 /// Runs the controller once and writes the CSV (atomically).
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(&args.scenario)
+        .with_context(|| format!("reading the scenario {}", args.scenario.display()))?;
+    if sim::spatial::is_spatial_scenario(&text) {
+        return crate::simulate_spatial::run(args);
+    }
+    if args.q_in.is_some() || args.q_fin.is_some() {
+        anyhow::bail!(
+            "--q-in and --q-fin set the joint-space quintic of a spatial scenario; {} is planar, whose \
+             path is (40) with the scenario's q_in_deg and q_fin_deg",
+            args.scenario.display()
+        );
+    }
+    let h_cm = match &args.h_cm {
+        Some(h) => Some(
+            h.exactly(
+                1,
+                "--h-cm",
+                "a planar scenario's h_cm is one value, normal to the plane",
+            )?[0],
+        ),
+        None => None,
+    };
     let file = ControllerFile::load(&args.controller)?;
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
     let options = RunOptions {
         duration_s: args.duration,
-        h_cm: args.h_cm,
+        h_cm,
         ideal: args.ideal,
         draw: args.seed,
         control_rate_hz: args.control_rate,
@@ -102,7 +135,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn tempfile_in(dir: &std::path::Path) -> anyhow::Result<tempfile::NamedTempFile> {
+pub(crate) fn tempfile_in(dir: &std::path::Path) -> anyhow::Result<tempfile::NamedTempFile> {
     tempfile::NamedTempFile::new_in(dir)
         .with_context(|| format!("creating a temporary file in {}", dir.display()))
 }

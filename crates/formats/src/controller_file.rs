@@ -20,8 +20,10 @@ use crate::weights::{HinfWeights, WeightBlock};
 /// [`crate::certificate`] and the [`Toolchain`] that wrote the file; version 3 adds to the H∞
 /// certificate the method and its reason, ε, what γ_opt is, and the controller's
 /// conditioning, and moves the Riccati evidence into its own optional record; version 4 adds
-/// mixed-sensitivity controllers, which record the plant `G` and the weights.
-pub const FORMAT: &str = "ffsms-controller/4";
+/// mixed-sensitivity controllers, which record the plant `G` and the weights; version 5 adds
+/// the spatial MB-PD and MB-PD/H∞ controllers, which record the robot (its joints and mass
+/// properties, read from the URDF at synthesis) and its base appendages.
+pub const FORMAT: &str = "ffsms-controller/5";
 
 /// The build of the toolchain that wrote a controller file: part of its cache key, so that
 /// a controller is synthesised again after an upgrade, and the same on every machine for
@@ -86,11 +88,16 @@ pub enum ControllerKind {
     Polytopic(Box<PolytopicController>),
     /// The LPV/H∞ law (34)–(39): vertex controllers scheduled on the PSM parameters θ.
     LpvHinf(Box<LpvHinfController>),
+    /// The MB-PD law (4)–(5) for a spatial robot with N joints.
+    SpatialMbPd(Box<SpatialMbPdController>),
+    /// The MB-PD/H∞ law (12) for a spatial robot with N joints.
+    SpatialMbPdHinf(Box<SpatialMbPdHinfController>),
 }
 
 impl ControllerKind {
     /// The kind's name in `inspect --json` (`"hinf"`, `"mbpd"`, `"mbpd_hinf"`,
-    /// `"mixed_sensitivity"`, `"polytopic_hinf"`, `"lpv_hinf"`).
+    /// `"mixed_sensitivity"`, `"polytopic_hinf"`, `"lpv_hinf"`, `"spatial_mbpd"`,
+    /// `"spatial_mbpd_hinf"`).
     pub fn kind_name(&self) -> &'static str {
         match self {
             Self::Hinf(_) => "hinf",
@@ -99,6 +106,8 @@ impl ControllerKind {
             Self::MixedSensitivity(_) => "mixed_sensitivity",
             Self::Polytopic(_) => "polytopic_hinf",
             Self::LpvHinf(_) => "lpv_hinf",
+            Self::SpatialMbPd(_) => "spatial_mbpd",
+            Self::SpatialMbPdHinf(_) => "spatial_mbpd_hinf",
         }
     }
 
@@ -106,19 +115,43 @@ impl ControllerKind {
     pub fn hinf(&self) -> Option<&HinfController> {
         match self {
             Self::Hinf(h) => Some(h),
-            Self::MbPd(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
+            Self::MbPd(_) | Self::Polytopic(_) | Self::LpvHinf(_) | Self::SpatialMbPd(_) => None,
             Self::MbPdHinf(m) => Some(&m.hinf),
             Self::MixedSensitivity(m) => Some(&m.hinf),
+            Self::SpatialMbPdHinf(m) => Some(&m.hinf),
         }
     }
 
-    /// The MB-PD gains and frequencies, for kinds that have them.
+    /// The planar MB-PD part (gains, frequencies and the planar model), for kinds that have
+    /// one.
     pub fn mbpd(&self) -> Option<&MbPdController> {
         match self {
-            Self::Hinf(_) | Self::MixedSensitivity(_) | Self::Polytopic(_) | Self::LpvHinf(_) => None,
+            Self::Hinf(_)
+            | Self::MixedSensitivity(_)
+            | Self::Polytopic(_)
+            | Self::LpvHinf(_)
+            | Self::SpatialMbPd(_)
+            | Self::SpatialMbPdHinf(_) => None,
             Self::MbPd(m) => Some(m),
             Self::MbPdHinf(m) => Some(&m.mbpd),
         }
+    }
+
+    /// The spatial MB-PD part (gains, frequencies, robot and appendages), for the spatial
+    /// kinds.
+    pub fn spatial_mbpd(&self) -> Option<&SpatialMbPdController> {
+        match self {
+            Self::SpatialMbPd(m) => Some(m),
+            Self::SpatialMbPdHinf(m) => Some(&m.mbpd),
+            _ => None,
+        }
+    }
+
+    /// The MB-PD gains (6) and frequencies (9)–(11), planar or spatial.
+    pub fn mbpd_design(&self) -> Option<&MbPdDesign> {
+        self.mbpd()
+            .map(|m| &m.design)
+            .or_else(|| self.spatial_mbpd().map(|m| &m.design))
     }
 
     /// The nominal physical model the on-board law evaluates, for the kinds that have a law
@@ -128,7 +161,11 @@ impl ControllerKind {
             Self::MbPd(m) => Some(&m.model),
             Self::MbPdHinf(m) => Some(&m.mbpd.model),
             Self::LpvHinf(l) => Some(&l.model),
-            Self::Hinf(_) | Self::MixedSensitivity(_) | Self::Polytopic(_) => None,
+            Self::Hinf(_)
+            | Self::MixedSensitivity(_)
+            | Self::Polytopic(_)
+            | Self::SpatialMbPd(_)
+            | Self::SpatialMbPdHinf(_) => None,
         }
     }
 
@@ -162,6 +199,33 @@ pub struct MbPdHinfController {
     /// The H∞ controller with its generalized plant (13)–(18) and certificate.
     pub hinf: HinfController,
     /// The weights (46)–(47) as the design file wrote them.
+    pub weights: HinfWeights,
+}
+
+/// The spatial MB-PD law's data: gains and frequencies from the design rules, the robot whose
+/// nominal model the law evaluates `Ĥ*`, `ĉ_h`, `ĝ_h` from (4), and its base appendages
+/// (where ω_res came from).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialMbPdController {
+    /// Gains (6), frequencies (9)–(11) and notes, one `K_P`, `K_D` entry per joint.
+    pub design: MbPdDesign,
+    /// The robot as read from its URDF: joints in URDF order, mass properties.
+    pub robot: ffsms::spatial::Robot,
+    /// The base's panel and slosh as the appendages file gave them.
+    pub appendages: ffsms::spatial::BaseAppendages,
+}
+
+/// The spatial MB-PD/H∞ law (12): the MB-PD part and the H∞ controller `u∞ = K y`,
+/// `y = E = [e; ė]` (2N).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialMbPdHinfController {
+    /// The MB-PD part.
+    pub mbpd: SpatialMbPdController,
+    /// The H∞ controller with its generalized plant (13)–(18) and certificate.
+    pub hinf: HinfController,
+    /// The weights as the design file wrote them.
     pub weights: HinfWeights,
 }
 

@@ -27,6 +27,7 @@ use crate::error::{FormatError, ShapeMismatch};
 use crate::matrix_rows::MatrixRows;
 use crate::options::{HinfOptions, LpvOptions};
 use crate::ron_text::{locate_field, locate_field_occurrence, parse_ron};
+use crate::spatial::{SpatialMbPdHinfSpec, SpatialMbPdSpec};
 use crate::specs::{LpvHinfSpec, MbPdHinfSpec, MbPdSpec};
 
 /// A design file.
@@ -64,6 +65,12 @@ pub enum PlantSpec {
     /// The paper's LPV/H∞ design: PSM along the trajectory, vertex plants with the weights
     /// (49) (Section IV.3).
     LpvHinf(Box<LpvHinfSpec>),
+    /// MB-PD (4)–(5) for a spatial robot with N joints from its URDF, with ω_res from its
+    /// base-appendages file.
+    SpatialMbPd(SpatialMbPdSpec),
+    /// MB-PD/H∞ (12) for a spatial robot with N joints: the generalized plant (13)–(18) with E
+    /// of dimension 2N.
+    SpatialMbPdHinf(Box<SpatialMbPdHinfSpec>),
 }
 
 /// The vertices of a polytopic plant, each `(a, b, c, d)` in one partition.
@@ -282,7 +289,11 @@ impl Design {
     /// design file).
     pub fn physical_file(&self) -> Option<PathBuf> {
         let reference = match &self.file.plant {
-            PlantSpec::StateSpace(_) | PlantSpec::MixedSensitivity(_) | PlantSpec::Polytope(_) => {
+            PlantSpec::StateSpace(_)
+            | PlantSpec::MixedSensitivity(_)
+            | PlantSpec::Polytope(_)
+            | PlantSpec::SpatialMbPd(_)
+            | PlantSpec::SpatialMbPdHinf(_) => {
                 return None;
             }
             PlantSpec::MbPd(m) => &m.physical,
@@ -292,14 +303,31 @@ impl Design {
         Some(crate::physical::resolve_reference(&self.path, reference))
     }
 
+    /// Every file this design refers to (the plant description, or a spatial design's URDF
+    /// and appendages file), resolved relative to the design file.
+    pub fn referenced_files(&self) -> Vec<PathBuf> {
+        let spatial = match &self.file.plant {
+            PlantSpec::SpatialMbPd(m) => Some(m),
+            PlantSpec::SpatialMbPdHinf(h) => Some(&h.mbpd),
+            _ => None,
+        };
+        match spatial {
+            Some(m) => [&m.robot, &m.appendages]
+                .into_iter()
+                .map(|r| crate::physical::resolve_reference(&self.path, r))
+                .collect(),
+            None => self.physical_file().into_iter().collect(),
+        }
+    }
+
     /// SHA-256 of the design file's text and of the files it refers to, as `sha256:<hex>`.
     pub fn hash(&self) -> Result<String, FormatError> {
         use sha2::{Digest, Sha256};
         let mut hasher = Sha256::new();
         hasher.update(self.source.as_bytes());
-        if let Some(physical) = self.physical_file() {
-            let bytes = std::fs::read(&physical).map_err(|source| FormatError::Io {
-                path: physical.clone(),
+        for referenced in self.referenced_files() {
+            let bytes = std::fs::read(&referenced).map_err(|source| FormatError::Io {
+                path: referenced.clone(),
                 source,
             })?;
             hasher.update(&bytes);

@@ -8,7 +8,8 @@
 //! - [`mixed`]: mixed-sensitivity designs (`G` as a system or a transfer matrix, `W_S`,
 //!   `W_U`, `W_T`);
 //! - [`physical`]: the plant description (`designs/plant.ron`);
-//! - [`spatial`]: the base-appendages file next to a robot's URDF;
+//! - [`spatial`]: the base-appendages file next to a robot's URDF, and the spatial MB-PD and
+//!   MB-PD/H∞ plant specifications;
 //! - [`controller_file`], [`certificate`], [`psm`]: controller files, the certificate records
 //!   they carry and the PSM record of LPV/H∞ controllers;
 //! - [`cache`]: whether a controller file can be reused (format, design hash, toolchain);
@@ -46,5 +47,6 @@ pub use mixed::{MixedSensitivity, MixedSensitivitySpec, SystemSpec, TransferEntr
 pub use options::{HinfMethod, HinfOptions, LpvOptions, Order, PsmOptions, Scaling, SdpSettings};
 pub use physical::{PhysicalError, PlantDescription};
 pub use psm::PsmRecord;
+pub use spatial::{SpatialMbPdHinfSpec, SpatialMbPdSpec};
 pub use specs::{ControlSpace, LpvHinfSpec, MbPdDesign, MbPdHinfSpec, MbPdSpec};
 pub use weights::{CheckedWeights, HinfWeights};

@@ -1,13 +1,62 @@
-//! The base-appendages file that sits next to a robot's URDF (e.g.
-//! `designs/spart_7dof_appendages.ron`): the flexible panel and the slosh mass of the spatial
-//! full model, as [`ffsms::spatial::BaseAppendages`].
+//! The files of a spatial robot's designs: the base-appendages file that sits next to a
+//! robot's URDF (e.g. `designs/spart_7dof_appendages.ron`), with the flexible panel and the
+//! slosh mass of the spatial full model as [`ffsms::spatial::BaseAppendages`], and the
+//! `SpatialMbPd` and `SpatialMbPdHinf` plant specifications of a design file.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use ffsms::spatial::BaseAppendages;
+use serde::{Deserialize, Serialize};
 
 use crate::error::FormatError;
 use crate::ron_text::{locate_field, parse_ron};
+use crate::weights::HinfWeights;
+
+/// MB-PD for a spatial robot with N joints (payload of the `SpatialMbPd` plant variant): the
+/// law (4)–(5) on the robot's reduced model (1), with the gains of the rules (6), (9)–(11)
+/// and ω_res from the base's appendages, as in the planar case.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialMbPdSpec {
+    /// The robot's URDF, relative to the design file.
+    pub robot: PathBuf,
+    /// The base-appendages file (panel and slosh), relative to the design file: ω_panel and
+    /// ω_slosh (11) come from it.
+    pub appendages: PathBuf,
+    /// `r = ω_res / ω_h` in (9): at least 2 (the paper's choice (44)), ideally 5.
+    #[serde(default = "default_bandwidth_ratio")]
+    pub bandwidth_ratio: f64,
+    /// Damping ratio ζ in (6); the paper takes ζ = 1.
+    #[serde(default = "default_zeta")]
+    pub zeta: f64,
+    /// Whether the law evaluates `ĉ_h`; `false` sets `ĉ_h = 0`, as the paper does for
+    /// MB-PD/H∞ (Section IV.2).
+    #[serde(default = "default_model_coriolis")]
+    pub model_coriolis: bool,
+}
+
+fn default_bandwidth_ratio() -> f64 {
+    2.0
+}
+
+fn default_zeta() -> f64 {
+    1.0
+}
+
+fn default_model_coriolis() -> bool {
+    true
+}
+
+/// MB-PD/H∞ for a spatial robot (payload of the `SpatialMbPdHinf` plant variant): the law (12)
+/// with the H∞ term designed on the generalized plant (13)–(18) with E of dimension 2N.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SpatialMbPdHinfSpec {
+    /// The MB-PD part.
+    pub mbpd: SpatialMbPdSpec,
+    /// The weights: W_u and W_d N×N, W_e and W_n 2N×2N.
+    pub weights: HinfWeights,
+}
 
 /// Reads and checks a base-appendages file. A value out of range is reported with its field
 /// (`panel.along`) and, where it can be found, its line and column.

@@ -81,6 +81,7 @@ pub(crate) fn stack_blocks(
 /// another (`gemv`), so it allocates nothing.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DiscreteController {
+    joints: usize,
     system: DiscreteStateSpace,
     abcd: DMatrix<f64>,
     state_input: DVector<f64>,
@@ -88,19 +89,31 @@ pub struct DiscreteController {
 }
 
 impl DiscreteController {
-    /// Discretises `controller` (2N inputs, N outputs) at period `dt` (s) by `method`.
+    /// Discretises `controller` (4 inputs, 2 outputs: the planar arm's N = 2) at period `dt`
+    /// (s) by `method`; see [`DiscreteController::with_joints`] for the checks.
+    pub fn new(controller: &StateSpace, dt: f64, method: Discretisation) -> Result<Self, RuntimeError> {
+        Self::with_joints(controller, JOINTS, dt, method)
+    }
+
+    /// Discretises `controller` (2N inputs, N outputs for `joints` = N) at period `dt` (s) by
+    /// `method`.
     ///
     /// Fails if the sizes are wrong, `dt` is not positive and finite, the discretisation
     /// fails or gives non-finite numbers, or a stable controller becomes one with a pole on
     /// or outside the unit circle (possible only through rounding, for poles within about
     /// 1e-16/T of the origin). A controller that is unstable in continuous time is accepted:
     /// H∞ central controllers may be, and the closed loop is what the design certifies.
-    pub fn new(controller: &StateSpace, dt: f64, method: Discretisation) -> Result<Self, RuntimeError> {
+    pub fn with_joints(
+        controller: &StateSpace,
+        joints: usize,
+        dt: f64,
+        method: Discretisation,
+    ) -> Result<Self, RuntimeError> {
         let (m, p) = (controller.ninputs(), controller.noutputs());
-        if m != 2 * JOINTS || p != JOINTS {
+        if joints == 0 || m != 2 * joints || p != joints {
             return Err(RuntimeError::ControllerShape {
-                expected_inputs: 2 * JOINTS,
-                expected_outputs: JOINTS,
+                expected_inputs: 2 * joints,
+                expected_outputs: joints,
                 found_inputs: m,
                 found_outputs: p,
             });
@@ -123,6 +136,7 @@ impl DiscreteController {
             });
         }
         Ok(Self {
+            joints,
             system,
             abcd,
             state_input: DVector::zeros(n + m),
@@ -145,15 +159,31 @@ impl DiscreteController {
         self.state_input.rows(0, self.order())
     }
 
-    /// One sample: returns `u∞[k] = C x[k] + D y[k]` and advances to `x[k+1]`.
+    /// N, the number of outputs (and half the inputs).
+    pub fn joints(&self) -> usize {
+        self.joints
+    }
+
+    /// One sample of the planar controller (N = 2): returns `u∞[k] = C x[k] + D y[k]` and
+    /// advances to `x[k+1]`.
     pub fn step(&mut self, y: &Vector4<f64>) -> Vector2<f64> {
+        let u = self.step_slice(y.as_slice());
+        Vector2::new(u[0], u[1])
+    }
+
+    /// One sample for N joints: `y = [e; ė]` (2N values) in, `u∞[k]` (N values) out, and the
+    /// state advanced to `x[k+1]`. Nothing allocates.
+    ///
+    /// # Panics
+    /// If `y` does not have 2N values (callers check the lengths of their inputs first).
+    pub fn step_slice(&mut self, y: &[f64]) -> &[f64] {
         let n = self.order();
-        self.state_input.rows_mut(n, 2 * JOINTS).copy_from(y);
+        self.state_input.rows_mut(n, 2 * self.joints).copy_from_slice(y);
         self.next_output.gemv(1.0, &self.abcd, &self.state_input, 0.0);
         self.state_input
             .rows_mut(0, n)
             .copy_from(&self.next_output.rows(0, n));
-        Vector2::new(self.next_output[n], self.next_output[n + 1])
+        &self.next_output.as_slice()[n..]
     }
 
     /// Sets the state to zero.

@@ -45,4 +45,4 @@ pub use lti::polytope::polytopic_coordinates;
 pub use mbpd::MbPdLaw;
 pub use mbpd_hinf::MbPdHinfLaw;
 pub use nominal::{CoriolisTerm, NominalModel, PdGains};
-pub use spatial_mbpd::{SpatialMbPdLaw, SpatialMeasurement, SpatialReference};
+pub use spatial_mbpd::{SpatialMbPdHinfLaw, SpatialMbPdLaw, SpatialMeasurement, SpatialReference};

@@ -1,11 +1,17 @@
-//! The model-based PD law (4)–(5) for a spatial free-floating robot with N joints.
+//! The model-based PD law (4)–(5) and the MB-PD/H∞ law (12) for a spatial free-floating
+//! robot with N joints.
+//!
+//! Both evaluate the nominal reduced model at the measured base attitude: with h_cm ≠ 0 the
+//! base twist that the momentum fixes, and with it c_h and g_h, depend on the attitude
+//! through Rᵀ h_cm. The base's angular rate is not an input: on the model it follows from
+//! h_cm, q and q̇ (the momentum balance), which is what the law's c_h is computed from.
 
 use ffsms::ModelError;
 use ffsms::nalgebra::{DVector, UnitQuaternion, Vector3};
 use ffsms::spatial::{Robot, SpatialReducedModel};
 
-use crate::RuntimeError;
 use crate::nominal::check_diagonal;
+use crate::{DiscreteController, Discretisation, RuntimeError};
 
 /// One sample of a spatial robot's measurement: joint angles and rates (URDF order) and the
 /// base attitude (base → inertial), which c_h and g_h need when h_cm ≠ 0.
@@ -38,6 +44,7 @@ pub struct SpatialMbPdLaw {
     kp: Vec<f64>,
     kd: Vec<f64>,
     h_cm: Vector3<f64>,
+    model_coriolis: bool,
     model: SpatialReducedModel,
     u: DVector<f64>,
     tau: DVector<f64>,
@@ -58,10 +65,18 @@ impl SpatialMbPdLaw {
             kp: kp.to_vec(),
             kd: kd.to_vec(),
             h_cm,
+            model_coriolis: true,
             model,
             u: DVector::zeros(n),
             tau: DVector::zeros(n),
         })
+    }
+
+    /// The same law with `ĉ_h = 0` when `model_coriolis` is false (the paper's MB-PD/H∞,
+    /// Section IV.2); ĝ_h is kept.
+    pub fn with_coriolis(mut self, model_coriolis: bool) -> Self {
+        self.model_coriolis = model_coriolis;
+        self
     }
 
     /// N.
@@ -75,6 +90,16 @@ impl SpatialMbPdLaw {
         &mut self,
         measurement: &SpatialMeasurement<'_>,
         reference: &SpatialReference<'_>,
+    ) -> Result<&[f64], ModelError> {
+        self.torque(measurement, reference, None)
+    }
+
+    /// τ = Ĥ*(u − u∞) + ĉ_h + ĝ_h, with u∞ = 0 when absent.
+    fn torque(
+        &mut self,
+        measurement: &SpatialMeasurement<'_>,
+        reference: &SpatialReference<'_>,
+        u_inf: Option<&[f64]>,
     ) -> Result<&[f64], ModelError> {
         let n = self.dof();
         for (what, values) in [
@@ -96,14 +121,102 @@ impl SpatialMbPdLaw {
         for k in 0..n {
             let e = reference.q[k] - measurement.q[k];
             let e_dot = reference.qd[k] - measurement.qd[k];
-            self.u[k] = reference.qdd[k] + self.kd[k] * e_dot + self.kp[k] * e;
+            self.u[k] = reference.qdd[k] + self.kd[k] * e_dot + self.kp[k] * e - u_inf.map_or(0.0, |u| u[k]);
         }
-        self.tau.copy_from(&terms.c_h);
-        self.tau += &terms.g_h;
+        if self.model_coriolis {
+            self.tau.copy_from(&terms.c_h);
+            self.tau += &terms.g_h;
+        } else {
+            self.tau.copy_from(&terms.g_h);
+        }
         self.tau.gemv(1.0, &terms.h, &self.u, 1.0);
         if self.tau.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFinite { what: "the torques" });
         }
         Ok(self.tau.as_slice())
+    }
+}
+
+/// MB-PD/H∞ for N joints: τ = Ĥ* u + ĉ_h + ĝ_h − Ĥ* u∞ (12), with u from (5) and u∞ = K(y) the
+/// discretised H∞ controller's output for the measured error y = E = [e; ė] (2N), e = q_d − q.
+/// On the nominal model each joint's error obeys ë + K_D ė + K_P e = u∞ (14). Nothing in
+/// `step` allocates.
+#[derive(Debug, Clone)]
+pub struct SpatialMbPdHinfLaw {
+    mbpd: SpatialMbPdLaw,
+    controller: DiscreteController,
+    measured_error: Vec<f64>,
+}
+
+impl SpatialMbPdHinfLaw {
+    /// The law from its MB-PD part and the continuous H∞ controller `controller` (inputs
+    /// [e; ė], 2N; outputs u∞, N) discretised at the control period `dt` (s) by `method`.
+    pub fn new(
+        mbpd: SpatialMbPdLaw,
+        controller: &lti::StateSpace,
+        dt: f64,
+        method: Discretisation,
+    ) -> Result<Self, RuntimeError> {
+        let n = mbpd.dof();
+        Ok(Self {
+            controller: DiscreteController::with_joints(controller, n, dt, method)?,
+            mbpd,
+            measured_error: vec![0.0; 2 * n],
+        })
+    }
+
+    /// N.
+    pub fn dof(&self) -> usize {
+        self.mbpd.dof()
+    }
+
+    /// The discretised H∞ controller.
+    pub fn controller(&self) -> &DiscreteController {
+        &self.controller
+    }
+
+    /// The joint torques τ (N m) for this sample, advancing the H∞ controller's state. Wrong
+    /// lengths and non-finite inputs are errors, not panics, and leave the controller's state
+    /// as it was.
+    pub fn step(
+        &mut self,
+        measurement: &SpatialMeasurement<'_>,
+        reference: &SpatialReference<'_>,
+    ) -> Result<&[f64], ModelError> {
+        let n = self.dof();
+        for (what, values) in [
+            ("q", measurement.q),
+            ("q̇", measurement.qd),
+            ("q_d", reference.q),
+            ("q̇_d", reference.qd),
+            ("q̈_d", reference.qdd),
+        ] {
+            if values.len() != n {
+                return Err(ModelError::WrongLength {
+                    what,
+                    expected: n,
+                    got: values.len(),
+                });
+            }
+        }
+        if reference.qdd.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFinite { what: "q̈_d" });
+        }
+        for k in 0..n {
+            self.measured_error[k] = reference.q[k] - measurement.q[k];
+            self.measured_error[n + k] = reference.qd[k] - measurement.qd[k];
+        }
+        if self.measured_error.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFinite {
+                what: "the measured error",
+            });
+        }
+        let u_inf = self.controller.step_slice(&self.measured_error);
+        self.mbpd.torque(measurement, reference, Some(u_inf))
+    }
+
+    /// Sets the H∞ controller's state to zero.
+    pub fn reset(&mut self) {
+        self.controller.reset();
     }
 }

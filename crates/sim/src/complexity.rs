@@ -39,34 +39,30 @@ fn block_parameters(b: &WeightBlock) -> usize {
     }
 }
 
+/// The numbers that define the four weights W_u, W_e, W_d, W_n.
+fn weight_block_parameters(w: &formats::HinfWeights) -> usize {
+    [&w.w_u, &w.w_e, &w.w_d, &w.w_n]
+        .into_iter()
+        .map(block_parameters)
+        .sum()
+}
+
 impl Complexity {
     /// The numbers for a design and the controller synthesised from it.
     pub fn of(design: &Design, file: &ControllerFile) -> Self {
         const PD_RULE_PARAMETERS: usize = 2;
         let tuning_parameters = match &design.file.plant {
             PlantSpec::StateSpace(_) => 0,
-            PlantSpec::MbPd(_) => PD_RULE_PARAMETERS,
-            PlantSpec::MbPdHinf(spec) => {
-                let w = &spec.weights;
-                PD_RULE_PARAMETERS
-                    + [&w.w_u, &w.w_e, &w.w_d, &w.w_n]
-                        .into_iter()
-                        .map(block_parameters)
-                        .sum::<usize>()
-            }
+            PlantSpec::MbPd(_) | PlantSpec::SpatialMbPd(_) => PD_RULE_PARAMETERS,
+            PlantSpec::MbPdHinf(spec) => PD_RULE_PARAMETERS + weight_block_parameters(&spec.weights),
+            PlantSpec::SpatialMbPdHinf(spec) => PD_RULE_PARAMETERS + weight_block_parameters(&spec.weights),
             PlantSpec::MixedSensitivity(spec) => [&spec.ws, &spec.wu, &spec.wt]
                 .into_iter()
                 .flatten()
                 .map(block_parameters)
                 .sum::<usize>(),
             PlantSpec::Polytope(_) => 0,
-            PlantSpec::LpvHinf(spec) => {
-                let w = &spec.weights;
-                [&w.w_u, &w.w_e, &w.w_d, &w.w_n]
-                    .into_iter()
-                    .map(block_parameters)
-                    .sum::<usize>()
-            }
+            PlantSpec::LpvHinf(spec) => weight_block_parameters(&spec.weights),
         };
         let polytopic = file.controller.polytopic();
         Self {

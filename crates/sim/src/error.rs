@@ -75,6 +75,25 @@ pub enum SimError {
         /// The largest number allowed.
         limit: usize,
     },
+    /// A setting of a spatial scenario (or its command-line override) is out of range or of
+    /// the wrong length.
+    #[error("{}: {field}: {message}", path.display())]
+    Setting {
+        /// The file the setting came from (or the command-line option).
+        path: PathBuf,
+        /// The setting.
+        field: String,
+        /// What is wrong and what to do.
+        message: String,
+    },
+    /// A spatial scenario's robot cannot be read.
+    #[error("the robot {}", path.display())]
+    Robot {
+        /// The URDF.
+        path: PathBuf,
+        /// Why.
+        source: ffsms::spatial::RobotError,
+    },
     /// The plant description cannot be read or turned into model parameters.
     #[error(transparent)]
     Physical(#[from] formats::PhysicalError),
@@ -100,7 +119,9 @@ pub enum SimError {
     },
     /// A controller file holds a kind the simulator cannot run.
     #[error(
-        "{name}: controller kind {kind:?} has no on-board law to simulate (MB-PD, MB-PD/H∞ and LPV/H∞ only)"
+        "{name}: controller kind {kind:?} has no on-board law for this scenario: a planar scenario runs \
+         mbpd, mbpd_hinf and lpv_hinf; a spatial scenario (one that names a robot, e.g. \
+         designs/spatial_scenario.ron) runs spatial_mbpd and spatial_mbpd_hinf"
     )]
     UnsupportedController {
         /// The controller's name.

@@ -106,11 +106,13 @@ pub fn build(file: &ControllerFile, settings: &LawSettings) -> Result<Box<dyn Co
                 .map_err(|e| err(formats::error_chain(&e)))?;
             Ok(Box::new(law))
         }
-        ControllerKind::Hinf(_) | ControllerKind::MixedSensitivity(_) | ControllerKind::Polytopic(_) => {
-            Err(SimError::UnsupportedController {
-                name: file.name.clone(),
-                kind: file.controller.kind_name(),
-            })
-        }
+        ControllerKind::Hinf(_)
+        | ControllerKind::MixedSensitivity(_)
+        | ControllerKind::Polytopic(_)
+        | ControllerKind::SpatialMbPd(_)
+        | ControllerKind::SpatialMbPdHinf(_) => Err(SimError::UnsupportedController {
+            name: file.name.clone(),
+            kind: file.controller.kind_name(),
+        }),
     }
 }

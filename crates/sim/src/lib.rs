@@ -30,6 +30,7 @@ pub mod record;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod spatial;
 pub mod study;
 pub use ffsms::trajectory;
 

@@ -7,28 +7,29 @@ use serde::Serialize;
 
 use crate::record::Record;
 
-/// The metrics of one run. Per-joint values are `[joint 1, joint 2]`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// The metrics of one run. Per-joint values are in joint order (joint 1 first), one entry
+/// per joint: 2 for the planar arm, N for a spatial robot.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
     /// RMS of e = q_d − q over the control samples, per joint (rad).
-    pub rms_error_per_joint_rad: [f64; 2],
+    pub rms_error_per_joint_rad: Vec<f64>,
     /// max |e| per joint (rad).
-    pub max_error_per_joint_rad: [f64; 2],
-    /// RMS of e over samples and both joints, √(mean(e₁² + e₂²)/2) (rad).
+    pub max_error_per_joint_rad: Vec<f64>,
+    /// RMS of e over samples and joints, √(mean(Σᵢ eᵢ²)/N) (rad).
     pub rms_error_rad: f64,
     /// max |eᵢ| over samples and joints (rad).
     pub max_error_rad: f64,
     /// RMS torque per joint (N m).
-    pub rms_torque_per_joint_nm: [f64; 2],
-    /// RMS torque over samples and both joints (N m).
+    pub rms_torque_per_joint_nm: Vec<f64>,
+    /// RMS torque over samples and joints (N m).
     pub rms_torque_nm: f64,
     /// max |τᵢ| over samples, per joint (N m).
-    pub peak_torque_per_joint_nm: [f64; 2],
+    pub peak_torque_per_joint_nm: Vec<f64>,
     /// max |τᵢ| over samples and joints (N m).
     pub peak_torque_nm: f64,
     /// Torque roughness: RMS of τ_k − τ_{k−1} per joint (N m per sample).
-    pub roughness_per_joint_nm: [f64; 2],
-    /// Torque roughness over both joints (N m per sample).
+    pub roughness_per_joint_nm: Vec<f64>,
+    /// Torque roughness over the joints (N m per sample).
     pub roughness_nm: f64,
     /// Median wall time of one `step` call (µs).
     pub step_time_median_us: f64,
@@ -41,8 +42,11 @@ fn rms(values: &mut dyn Iterator<Item = f64>) -> f64 {
     if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
 }
 
-fn per_joint(series: &[Vector2<f64>], f: fn(&mut dyn Iterator<Item = f64>) -> f64) -> [f64; 2] {
-    std::array::from_fn(|j| f(&mut series.iter().map(|v| v[j])))
+fn per_joint<S: AsRef<[f64]>>(series: &[S], f: fn(&mut dyn Iterator<Item = f64>) -> f64) -> Vec<f64> {
+    let joints = series.first().map_or(0, |v| v.as_ref().len());
+    (0..joints)
+        .map(|j| f(&mut series.iter().map(|v| v.as_ref()[j])))
+        .collect()
 }
 
 fn max_abs(values: &mut dyn Iterator<Item = f64>) -> f64 {
@@ -62,33 +66,60 @@ pub fn quantile(values: &[f64], p: f64) -> f64 {
     sorted[lo] + (pos - lo as f64) * (sorted[hi] - sorted[lo])
 }
 
-/// Combines two per-joint RMS values into the RMS over both joints.
-fn joint_rms(per_joint: [f64; 2]) -> f64 {
-    ((per_joint[0].powi(2) + per_joint[1].powi(2)) / 2.0).sqrt()
+/// Combines per-joint RMS values into the RMS over the joints.
+fn joint_rms(per_joint: &[f64]) -> f64 {
+    if per_joint.is_empty() {
+        return 0.0;
+    }
+    (per_joint.iter().map(|v| v * v).sum::<f64>() / per_joint.len() as f64).sqrt()
+}
+
+fn largest(per_joint: &[f64]) -> f64 {
+    per_joint.iter().fold(0.0, |m, v| m.max(*v))
 }
 
 impl Metrics {
-    /// The metrics of a record.
+    /// The metrics of a planar record.
     pub fn of(record: &Record) -> Self {
-        let rms_error = per_joint(&record.errors, rms);
-        let max_error = per_joint(&record.errors, max_abs);
-        let rms_torque = per_joint(&record.torques, rms);
-        let peak = per_joint(&record.torques, max_abs);
-        let changes: Vec<Vector2<f64>> = record.torques.windows(2).map(|w| w[1] - w[0]).collect();
+        let pairs = |v: &[Vector2<f64>]| v.iter().map(|x| [x[0], x[1]]).collect::<Vec<_>>();
+        Self::of_samples(
+            &pairs(&record.errors),
+            &pairs(&record.torques),
+            &record.step_times_us,
+        )
+    }
+
+    /// The metrics of one run's control samples, for any number of joints: the error e and
+    /// the torque τ at each sample (one value per joint), and the wall time of each `step`.
+    pub fn of_samples<S: AsRef<[f64]>>(errors: &[S], torques: &[S], step_times_us: &[f64]) -> Self {
+        let rms_error = per_joint(errors, rms);
+        let max_error = per_joint(errors, max_abs);
+        let rms_torque = per_joint(torques, rms);
+        let peak = per_joint(torques, max_abs);
+        let changes: Vec<Vec<f64>> = torques
+            .windows(2)
+            .map(|w| {
+                w[1].as_ref()
+                    .iter()
+                    .zip(w[0].as_ref())
+                    .map(|(b, a)| b - a)
+                    .collect()
+            })
+            .collect();
         let roughness = per_joint(&changes, rms);
         Self {
+            rms_error_rad: joint_rms(&rms_error),
+            max_error_rad: largest(&max_error),
+            rms_torque_nm: joint_rms(&rms_torque),
+            peak_torque_nm: largest(&peak),
+            roughness_nm: joint_rms(&roughness),
             rms_error_per_joint_rad: rms_error,
             max_error_per_joint_rad: max_error,
-            rms_error_rad: joint_rms(rms_error),
-            max_error_rad: max_error[0].max(max_error[1]),
             rms_torque_per_joint_nm: rms_torque,
-            rms_torque_nm: joint_rms(rms_torque),
             peak_torque_per_joint_nm: peak,
-            peak_torque_nm: peak[0].max(peak[1]),
             roughness_per_joint_nm: roughness,
-            roughness_nm: joint_rms(roughness),
-            step_time_median_us: quantile(&record.step_times_us, 0.5),
-            step_time_p99_us: quantile(&record.step_times_us, 0.99),
+            step_time_median_us: quantile(step_times_us, 0.5),
+            step_time_p99_us: quantile(step_times_us, 0.99),
         }
     }
 }

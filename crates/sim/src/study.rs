@@ -145,7 +145,7 @@ impl ControllerOutcome {
             step_time_us: m.step_time_median_us,
             step_time_p99_us: m.step_time_p99_us,
             roughness_nm: m.roughness_nm,
-            metrics: *m,
+            metrics: m.clone(),
             synthesis_time_s: self.controller.file.synthesis_time_s,
             synthesised: self.controller.synthesised,
             complexity: self.controller.complexity,
@@ -192,7 +192,11 @@ pub fn run(
             })
             .collect::<Result<_, SimError>>()?;
         for (c, outcome) in outcomes.iter_mut().enumerate() {
-            let metrics: Vec<Metrics> = results.iter().filter(|(i, _)| *i == c).map(|(_, m)| *m).collect();
+            let metrics: Vec<Metrics> = results
+                .iter()
+                .filter(|(i, _)| *i == c)
+                .map(|(_, m)| m.clone())
+                .collect();
             outcome.monte_carlo = Some(MonteCarloStats::of(&metrics));
         }
     }

@@ -68,6 +68,17 @@ pub enum SynthError {
         /// Why.
         source: crate::lpv::LpvError,
     },
+    /// A spatial MB-PD or MB-PD/H∞ design cannot be built (robot, appendages, rules,
+    /// weights).
+    #[error("{}: {kind} design", path.display())]
+    SpatialMbPd {
+        /// The design file.
+        path: PathBuf,
+        /// `"spatial MB-PD"` or `"spatial MB-PD/H∞"`.
+        kind: &'static str,
+        /// Why.
+        source: Box<crate::spatial_mbpd::SpatialMbPdError>,
+    },
     /// The LPV/H∞ vertex plants could not be built.
     #[error("{}: LPV/H∞ design", path.display())]
     LpvHinf {

@@ -12,7 +12,8 @@
 //! - [`psm`]: parameter set mapping, the reduction of the quasi-LPV model (30), (48);
 //! - [`sdp`]: semidefinite programs over clarabel (LMIs from blocks, scaling, report);
 //! - [`lpv`]: polytopic H∞ synthesis as `hinfgs` does it, with per-vertex certificates;
-//! - [`lpv_hinf`]: the paper's LPV/H∞ vertex plants (PSM along the trajectory, weights (49)).
+//! - [`lpv_hinf`]: the paper's LPV/H∞ vertex plants (PSM along the trajectory, weights (49));
+//! - [`spatial_mbpd`]: MB-PD and MB-PD/H∞ for a spatial robot with N joints.
 
 #![warn(missing_docs)]
 // Checks are written `!(x < limit)` on purpose: a NaN must fail them.
@@ -29,6 +30,7 @@ pub mod pipeline;
 pub mod psm;
 pub mod riccati;
 pub mod sdp;
+pub mod spatial_mbpd;
 
 pub use error::SynthError;
 

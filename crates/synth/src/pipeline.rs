@@ -5,7 +5,7 @@ use std::time::Instant;
 use formats::controller_file::{
     ControllerFile, ControllerKind, FORMAT, GammaTrace, HinfController, LpvHinfController, MbPdController,
     MbPdHinfController, MixedSensitivityController, PartitionedPlant, PolytopicController, Realization,
-    Toolchain, VertexEntry,
+    SpatialMbPdController, SpatialMbPdHinfController, Toolchain, VertexEntry,
 };
 use formats::{Design, FormatError, MixedSensitivitySpec, PlantDescription, PlantSpec};
 use lti::Partitioned;
@@ -69,6 +69,26 @@ pub fn synthesize_design_reporting(
                 weights: spec.weights.clone(),
             }))
         }
+        PlantSpec::SpatialMbPd(spec) => {
+            ControllerKind::SpatialMbPd(Box::new(spatial_part(design, spec, "spatial MB-PD")?))
+        }
+        PlantSpec::SpatialMbPdHinf(spec) => {
+            let kind = "spatial MB-PD/H∞";
+            let mbpd = spatial_part(design, &spec.mbpd, kind)?;
+            let (_, plant) =
+                crate::spatial_mbpd::generalized(&mbpd.design, &spec.weights).map_err(|source| {
+                    SynthError::SpatialMbPd {
+                        path: path(),
+                        kind,
+                        source: Box::new(source),
+                    }
+                })?;
+            ControllerKind::SpatialMbPdHinf(Box::new(SpatialMbPdHinfController {
+                mbpd,
+                hinf: hinf_part(design, &plant)?,
+                weights: spec.weights.clone(),
+            }))
+        }
     };
     Ok(ControllerFile {
         format: FORMAT.into(),
@@ -77,6 +97,26 @@ pub fn synthesize_design_reporting(
         toolchain: toolchain.clone(),
         synthesis_time_s: start.elapsed().as_secs_f64(),
         controller,
+    })
+}
+
+/// The robot, its appendages and the MB-PD gains of a spatial design.
+fn spatial_part(
+    design: &Design,
+    spec: &formats::SpatialMbPdSpec,
+    kind: &'static str,
+) -> Result<SpatialMbPdController, SynthError> {
+    let error = |source| SynthError::SpatialMbPd {
+        path: design.path.clone(),
+        kind,
+        source: Box::new(source),
+    };
+    let plant = crate::spatial_mbpd::SpatialPlant::load(&design.path, spec).map_err(error)?;
+    let gains = crate::spatial_mbpd::design(spec, &plant).map_err(error)?;
+    Ok(SpatialMbPdController {
+        design: gains,
+        robot: plant.robot,
+        appendages: plant.appendages,
     })
 }
 

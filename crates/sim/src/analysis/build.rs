@@ -1,10 +1,9 @@
 //! Building the views of [`super::Analysis`] from a controller file.
 
 use formats::controller_file::{
-    ControllerKind, HinfController, MbPdHinfController, MixedSensitivityController, PartitionedPlant,
-    Realization,
+    ControllerKind, HinfController, MixedSensitivityController, PartitionedPlant, Realization,
 };
-use formats::weights::{DiagonalWeight, WeightBlock};
+use formats::weights::{DiagonalWeight, HinfWeights, WeightBlock};
 use lti::frequency::{adaptive_grid, sigma};
 use lti::interconnect::{lft_lower, series};
 use lti::loops::LoopSensitivities;
@@ -27,10 +26,13 @@ pub fn analyze(file: &formats::ControllerFile, options: AnalysisOptions) -> Resu
     };
     let kind = file.controller.kind_name();
     match &file.controller {
-        ControllerKind::MbPd(_) => Err(AnalysisError::NoHinfPart { name: ctx.name }),
+        ControllerKind::MbPd(_) | ControllerKind::SpatialMbPd(_) => {
+            Err(AnalysisError::NoHinfPart { name: ctx.name })
+        }
         ControllerKind::Hinf(h) => ctx.generalized(kind, h),
         ControllerKind::MixedSensitivity(m) => ctx.mixed(kind, m),
-        ControllerKind::MbPdHinf(m) => ctx.mbpd_hinf(kind, m),
+        ControllerKind::MbPdHinf(m) => ctx.mbpd_hinf(kind, &m.hinf, &m.weights),
+        ControllerKind::SpatialMbPdHinf(m) => ctx.mbpd_hinf(kind, &m.hinf, &m.weights),
         ControllerKind::Polytopic(_) | ControllerKind::LpvHinf(_) => {
             let polytopic = file
                 .controller
@@ -402,10 +404,14 @@ impl Context {
         .collect()
     }
 
-    fn mbpd_hinf(&self, kind: &'static str, m: &MbPdHinfController) -> Result<Analysis, AnalysisError> {
-        let weights = self.checked_weights(&m.weights)?;
+    fn mbpd_hinf(
+        &self,
+        kind: &'static str,
+        h: &HinfController,
+        weights: &HinfWeights,
+    ) -> Result<Analysis, AnalysisError> {
+        let weights = self.checked_weights(weights)?;
         let realizations: Vec<&StateSpace> = weights.iter().map(DiagonalWeight::realization).collect();
-        let h = &m.hinf;
         let mut cl = self.closed_loop(kind, h.gamma, &h.plant, &h.controller, &realizations)?;
         self.margins_at_u(&mut cl, "the controller output u∞")?;
         cl.analysis.convention = "u∞ = K y, y = E + W_n n (positive feedback, as hinfsyn); margins of the \

@@ -60,25 +60,24 @@ pub struct DesignFacts {
 pub fn of(controller: &StudyController) -> DesignFacts {
     let weights = match &controller.design.file.plant {
         PlantSpec::MbPdHinf(spec) => Some(weights_text(&spec.weights)),
+        PlantSpec::SpatialMbPdHinf(spec) => Some(weights_text(&spec.weights)),
         PlantSpec::LpvHinf(spec) => Some(weights_text(&spec.weights)),
         PlantSpec::StateSpace(_)
         | PlantSpec::MixedSensitivity(_)
         | PlantSpec::MbPd(_)
+        | PlantSpec::SpatialMbPd(_)
         | PlantSpec::Polytope(_) => None,
     };
-    let pd = controller.file.controller.mbpd().map(|m| {
-        let d = &m.design;
-        PdFacts {
-            omega_h: d.omega_h,
-            bandwidth_ratio: d.bandwidth_ratio,
-            omega_res: d.omega_res,
-            omega_panel: d.omega_panel,
-            limiting: if d.omega_slosh <= d.omega_panel {
-                "slosh"
-            } else {
-                "panel"
-            },
-        }
+    let pd = controller.file.controller.mbpd_design().map(|d| PdFacts {
+        omega_h: d.omega_h,
+        bandwidth_ratio: d.bandwidth_ratio,
+        omega_res: d.omega_res,
+        omega_panel: d.omega_panel,
+        limiting: if d.omega_slosh <= d.omega_panel {
+            "slosh"
+        } else {
+            "panel"
+        },
     });
     DesignFacts { pd, weights }
 }

@@ -92,20 +92,26 @@ pub fn check(requirements: &Requirements, metrics: &Metrics) -> Vec<Failure> {
         (
             Requirement::Accuracy,
             requirements.max_joint_error_rad,
-            metrics.max_error_per_joint_rad,
+            &metrics.max_error_per_joint_rad,
         ),
         (
             Requirement::Torque,
             requirements.peak_torque_nm,
-            metrics.peak_torque_per_joint_nm,
+            &metrics.peak_torque_per_joint_nm,
         ),
     ];
     checks
         .into_iter()
         .filter_map(|(requirement, limit, per_joint)| {
             let limit = limit?;
-            let joint = if per_joint[1] > per_joint[0] { 1 } else { 0 };
-            let measured = per_joint[joint];
+            // The worst joint (the first of equals); a NaN anywhere is the worst.
+            let (joint, measured) = per_joint.iter().copied().enumerate().reduce(|best, next| {
+                if next.1 > best.1 || next.1.is_nan() && !best.1.is_nan() {
+                    next
+                } else {
+                    best
+                }
+            })?;
             // NaN fails: a run without a finite value has not shown that it meets the limit.
             let meets = measured.partial_cmp(&limit).is_some_and(|o| o.is_le());
             (!meets).then_some(Failure {
@@ -305,15 +311,15 @@ mod tests {
 
     fn metrics(max_error: [f64; 2], peak: [f64; 2], rms_error: f64, rms_torque: f64, step: f64) -> Metrics {
         Metrics {
-            rms_error_per_joint_rad: [rms_error; 2],
-            max_error_per_joint_rad: max_error,
+            rms_error_per_joint_rad: vec![rms_error; 2],
+            max_error_per_joint_rad: max_error.to_vec(),
             rms_error_rad: rms_error,
             max_error_rad: max_error[0].max(max_error[1]),
-            rms_torque_per_joint_nm: [rms_torque; 2],
+            rms_torque_per_joint_nm: vec![rms_torque; 2],
             rms_torque_nm: rms_torque,
-            peak_torque_per_joint_nm: peak,
+            peak_torque_per_joint_nm: peak.to_vec(),
             peak_torque_nm: peak[0].max(peak[1]),
-            roughness_per_joint_nm: [0.0; 2],
+            roughness_per_joint_nm: vec![0.0; 2],
             roughness_nm: 0.0,
             step_time_median_us: step,
             step_time_p99_us: step,

@@ -168,19 +168,7 @@ pub(crate) fn check_norm(
     norm_options: HinfNormOptions,
 ) -> Result<NormCheck, ClosedLoopFailure> {
     let level = gamma * (1.0 + CERTIFICATE_SLACK);
-    let blocks = lti::blocks::decoupled_blocks(&closed);
-    let mut parts: Vec<StateSpace> = Vec::with_capacity(blocks.len());
-    if blocks.len() > 1 {
-        for b in &blocks {
-            let part =
-                lti::blocks::sub_system(&closed, b).map_err(|cause| ClosedLoopFailure::Block { cause })?;
-            if !parts.iter().any(|p| lti::blocks::identical(p, &part)) {
-                parts.push(part);
-            }
-        }
-    } else {
-        parts.push(closed);
-    }
+    let (parts, blocks) = distinct_parts(closed).map_err(|cause| ClosedLoopFailure::Block { cause })?;
     let mut worst: Option<lti::HinfNorm> = None;
     let mut brl = BoundedReal {
         residual: 0.0,
@@ -212,8 +200,27 @@ pub(crate) fn check_norm(
         norm,
         ratio: norm.value / gamma,
         brl,
-        blocks: blocks.len().max(1),
+        blocks,
     })
+}
+
+/// The bit-for-bit distinct blocks of a closed loop that is exactly the direct sum of
+/// decoupled blocks (its zero pattern, [`lti::blocks::decoupled_blocks`]), or the closed loop
+/// itself, with the number of blocks (1 when it does not decouple). Any input–output norm of
+/// the closed loop is the largest of its blocks'.
+fn distinct_parts(closed: StateSpace) -> Result<(Vec<StateSpace>, usize), lti::LtiError> {
+    let blocks = lti::blocks::decoupled_blocks(&closed);
+    if blocks.len() <= 1 {
+        return Ok((vec![closed], 1));
+    }
+    let mut parts: Vec<StateSpace> = Vec::with_capacity(blocks.len());
+    for b in &blocks {
+        let part = lti::blocks::sub_system(&closed, b)?;
+        if !parts.iter().any(|p| lti::blocks::identical(p, &part)) {
+            parts.push(part);
+        }
+    }
+    Ok((parts, blocks.len()))
 }
 
 /// What the search knows about γ_opt when a controller is certified.
@@ -384,9 +391,18 @@ const SWEEP_MAX_POINTS: usize = 4000;
 /// maximum of the grid refined by golden-section search: a third
 /// route beside the level-set method and the bounded-real lemma, which at extreme pole
 /// spreads (the high-gain controllers of singular problems) can both miss a broad
-/// low-frequency peak that rounding hides in the Hamiltonian.
+/// low-frequency peak that rounding hides in the Hamiltonian. A closed loop that decouples
+/// is swept block by block (distinct blocks once), as [`check_norm`] does.
 fn swept_peak(plant: &StateSpace, nmeas: usize, ncon: usize, controller: &StateSpace) -> Result<f64, String> {
     let closed = lft_lower(plant, controller, nmeas, ncon).map_err(|e| format!("closed loop: {e}"))?;
+    let (parts, _) = distinct_parts(closed).map_err(|e| format!("closed-loop blocks: {e}"))?;
+    parts
+        .iter()
+        .try_fold(0.0f64, |peak, part| swept_part_peak(part).map(|p| peak.max(p)))
+}
+
+/// [`swept_peak`] of one closed loop.
+fn swept_part_peak(closed: &StateSpace) -> Result<f64, String> {
     let poles = closed.poles().map_err(|e| format!("closed-loop poles: {e}"))?;
     let magnitudes: Vec<f64> = poles.iter().map(|l| l.norm()).filter(|m| *m > 0.0).collect();
     let slowest = magnitudes.iter().copied().fold(f64::INFINITY, f64::min);
