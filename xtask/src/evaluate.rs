@@ -15,24 +15,25 @@ use sim::scenario::Scenario;
 /// Arguments of `evaluate`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The scenario file; it lists the designs.
+    /// The scenario file; it lists the designs. A spatial scenario (one that names a robot,
+    /// e.g. designs/spatial_scenario.ron) runs the spatial study.
     #[arg(long, default_value = "designs/scenario.ron")]
-    scenario: PathBuf,
+    pub(crate) scenario: PathBuf,
     /// Directory of the controller files (missing or out-of-date ones are synthesised here).
     #[arg(long, default_value = "controllers")]
-    controllers: PathBuf,
+    pub(crate) controllers: PathBuf,
     /// Directory of the reports; each run writes `<reports>/run-NNNN/`.
     #[arg(long, default_value = "reports")]
-    reports: PathBuf,
+    pub(crate) reports: PathBuf,
     /// Print a JSON summary instead of the tables.
     #[arg(long)]
-    json: bool,
+    pub(crate) json: bool,
     /// Also run N uncertainty and noise draws per controller, in parallel.
     #[arg(long, default_value_t = 0)]
-    monte_carlo: usize,
+    pub(crate) monte_carlo: usize,
     /// Print nothing but errors (and the JSON with --json); no progress bar.
     #[arg(long)]
-    quiet: bool,
+    pub(crate) quiet: bool,
 }
 
 /// The design files the scenario lists, resolved.
@@ -49,7 +50,11 @@ fn scenario_designs(setup: &Setup) -> Vec<PathBuf> {
 /// Synthesises (and writes into `dir`) every design whose controller file is missing, of
 /// another format, unreadable, or written for another design hash or toolchain; returns the
 /// design files it synthesised.
-fn bring_up_to_date(designs: &[PathBuf], dir: &Path, spinner: &ProgressBar) -> anyhow::Result<Vec<PathBuf>> {
+pub(crate) fn bring_up_to_date(
+    designs: &[PathBuf],
+    dir: &Path,
+    spinner: &ProgressBar,
+) -> anyhow::Result<Vec<PathBuf>> {
     let mut synthesised = Vec::new();
     for path in designs {
         let design = Design::load(path)?;
@@ -66,6 +71,20 @@ fn bring_up_to_date(designs: &[PathBuf], dir: &Path, spinner: &ProgressBar) -> a
     Ok(synthesised)
 }
 
+/// The Monte Carlo progress bar over `total` runs: hidden for none, with `--quiet` or when
+/// stderr is not a terminal.
+pub(crate) fn monte_carlo_bar(total: u64, quiet: bool) -> anyhow::Result<ProgressBar> {
+    if total == 0 || quiet || !std::io::stderr().is_terminal() {
+        return Ok(ProgressBar::hidden());
+    }
+    let bar = ProgressBar::new(total);
+    bar.set_style(
+        ProgressStyle::with_template("monte carlo {bar:40} {pos}/{len} runs, {elapsed} (eta {eta})")
+            .context("progress bar template")?,
+    );
+    Ok(bar)
+}
+
 /// Synthesises what is stale, simulates, prints the tables and writes the report.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     if args.monte_carlo > sim::monte_carlo::MAX_DRAWS {
@@ -75,6 +94,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             args.monte_carlo,
             sim::monte_carlo::MAX_DRAWS
         );
+    }
+    let text = std::fs::read_to_string(&args.scenario)
+        .with_context(|| format!("reading the scenario {}", args.scenario.display()))?;
+    if sim::spatial::is_spatial_scenario(&text) {
+        return crate::evaluate_spatial::run(args);
     }
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
@@ -103,17 +127,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             );
         }
     }
-    let total = (args.monte_carlo * controllers.len()) as u64;
-    let bar = if args.monte_carlo > 0 && !args.quiet && std::io::stderr().is_terminal() {
-        let bar = ProgressBar::new(total);
-        bar.set_style(
-            ProgressStyle::with_template("monte carlo {bar:40} {pos}/{len} runs, {elapsed} (eta {eta})")
-                .context("progress bar template")?,
-        );
-        bar
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = monte_carlo_bar((args.monte_carlo * controllers.len()) as u64, args.quiet)?;
     let tick = || bar.inc(1);
     let study = sim::study::run(setup, controllers, args.monte_carlo, &tick).context("running the study")?;
     bar.finish_and_clear();

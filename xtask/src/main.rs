@@ -9,6 +9,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 mod analyze;
 mod bench_hinf;
 mod evaluate;
+mod evaluate_spatial;
 mod hinf_text;
 mod inspect;
 mod model;

@@ -11,16 +11,21 @@ use crate::SimError;
 use crate::record::{Record, Row};
 
 /// One line of a panel.
-struct Series {
-    label: String,
-    points: Vec<(f64, f64)>,
-    color: RGBColor,
+pub(crate) struct Series {
+    /// The legend entry.
+    pub(crate) label: String,
+    /// (t, value) points.
+    pub(crate) points: Vec<(f64, f64)>,
+    /// The line colour.
+    pub(crate) color: RGBColor,
 }
 
 /// One panel of a figure.
-struct Panel {
-    y_label: String,
-    series: Vec<Series>,
+pub(crate) struct Panel {
+    /// The y axis label.
+    pub(crate) y_label: String,
+    /// The lines.
+    pub(crate) series: Vec<Series>,
 }
 
 /// The line colours of every figure (matplotlib's first eight).
@@ -35,7 +40,19 @@ pub(crate) const COLORS: [RGBColor; 8] = [
     RGBColor(227, 119, 194),
 ];
 
-fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), SimError> {
+/// Draws `panels` one above the other into the SVG file `path`, against t (s), with the
+/// legends at the upper right.
+pub(crate) fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), SimError> {
+    draw_with_legend(path, title, panels, SeriesLabelPosition::UpperRight)
+}
+
+/// [`draw`] with the legends at `legend`.
+pub(crate) fn draw_with_legend(
+    path: &Path,
+    title: &str,
+    panels: &[Panel],
+    legend: SeriesLabelPosition,
+) -> Result<(), SimError> {
     let fail = |e: &dyn std::fmt::Display| SimError::Plot {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -77,6 +94,7 @@ fn draw(path: &Path, title: &str, panels: &[Panel]) -> Result<(), SimError> {
         }
         chart
             .configure_series_labels()
+            .position(legend.clone())
             .background_style(WHITE.mix(0.8))
             .border_style(BLACK)
             .draw()

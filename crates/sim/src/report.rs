@@ -354,19 +354,30 @@ fn frequency_views(study: &Study, dir: &Path) -> Result<Vec<frequency::Section>,
 
 /// Writes `reports/<run>/` for `study` and returns its path.
 pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
+    write_run_dir(reports, |dir| {
+        for o in &study.outcomes {
+            write_csv(&dir.join(format!("{}.csv", o.controller.name)), &o.record)?;
+        }
+        let records: Vec<_> = study.outcomes.iter().map(|o| &o.record).collect();
+        plot::write_all(dir, &records)?;
+        let analyses = frequency_views(study, dir)?;
+        let md = dir.join("report.md");
+        std::fs::write(&md, markdown(study, &analyses)).map_err(io(&md))
+    })
+}
+
+/// Fills a staging directory in `reports` with `fill`, then renames it to the next free
+/// `reports/run-NNNN/` and returns that path: a failed report leaves no run directory.
+pub(crate) fn write_run_dir(
+    reports: &Path,
+    fill: impl FnOnce(&Path) -> Result<(), SimError>,
+) -> Result<PathBuf, SimError> {
     std::fs::create_dir_all(reports).map_err(io(reports))?;
     let tmp = tempfile::Builder::new()
         .prefix(".incomplete-")
         .tempdir_in(reports)
         .map_err(io(reports))?;
-    for o in &study.outcomes {
-        write_csv(&tmp.path().join(format!("{}.csv", o.controller.name)), &o.record)?;
-    }
-    let records: Vec<_> = study.outcomes.iter().map(|o| &o.record).collect();
-    plot::write_all(tmp.path(), &records)?;
-    let analyses = frequency_views(study, tmp.path())?;
-    let md = tmp.path().join("report.md");
-    std::fs::write(&md, markdown(study, &analyses)).map_err(io(&md))?;
+    fill(tmp.path())?;
     let staged = tmp.keep();
     loop {
         let target = reports.join(next_run_name(reports)?);

@@ -15,10 +15,14 @@
 pub mod law;
 pub mod noise;
 pub mod plant;
+pub mod plot;
 pub mod record;
+pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod study;
 
 pub use record::{SpatialRecord, SpatialRow};
 pub use run::{SpatialRunOptions, SpatialSetup};
 pub use scenario::{SpatialScenario, is_spatial_scenario};
+pub use study::{SpatialOutcome, SpatialStudy};

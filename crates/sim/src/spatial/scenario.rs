@@ -10,7 +10,9 @@ use serde::{Deserialize, Serialize};
 use crate::SimError;
 use crate::error::io;
 use crate::law::HinfDiscretisation;
-use crate::scenario::{IntegratorSettings, ReferenceAcceleration, UncertaintySettings};
+use crate::scenario::{
+    CriterionWeights, IntegratorSettings, ReferenceAcceleration, Requirements, UncertaintySettings,
+};
 
 /// Standard deviations and seed of the measurement noise of a spatial robot: white Gaussian
 /// on every q and q̇ and a small rotation of the measured base attitude.
@@ -65,6 +67,12 @@ pub struct SpatialScenarioFile {
     pub hinf_discretisation: HinfDiscretisation,
     /// Rate of the time series written to CSV files and plotted (Hz).
     pub record_rate_hz: f64,
+    /// What a controller must achieve to be ranked; none when absent.
+    #[serde(default)]
+    pub requirements: Requirements,
+    /// The weights of the criteria in the ranking's score; all 1 when absent.
+    #[serde(default)]
+    pub criterion_weights: CriterionWeights,
 }
 
 /// Whether the RON text of a scenario file is a spatial one (it names a `robot`), so that the
