@@ -138,15 +138,21 @@ pub struct SdpSettings {
     pub tolerance: f64,
     /// Print clarabel's own iteration log.
     pub verbose: bool,
+    /// Wall-clock limit of one solve in seconds (default none); a solve stopped by it reports
+    /// `IterationLimit`, as one stopped by `max_iter` does. Not written when absent, so that
+    /// the serialised settings (and the design hashes over them) are as before.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time_limit_s: Option<f64>,
 }
 
 impl Default for SdpSettings {
-    /// 200 iterations, tolerance 1e-11, quiet.
+    /// 200 iterations, tolerance 1e-11, quiet, no time limit.
     fn default() -> Self {
         Self {
             max_iter: 200,
             tolerance: 1e-11,
             verbose: false,
+            time_limit_s: None,
         }
     }
 }
