@@ -31,6 +31,7 @@ pub mod physical;
 pub mod psm;
 pub mod ron_text;
 pub mod spatial;
+pub mod spatial_lpv;
 pub mod specs;
 pub mod weights;
 
