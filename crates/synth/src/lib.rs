@@ -29,6 +29,7 @@ pub mod pipeline;
 pub mod psm;
 pub mod riccati;
 pub mod sdp;
+pub mod spatial_lpv;
 
 pub use error::SynthError;
 

@@ -77,18 +77,18 @@ pub(crate) fn gamma_lmi(
 }
 
 /// The γ problem as solved.
-struct Minimised {
+pub(super) struct Minimised {
     /// The variable γ.
     gamma: crate::sdp::ScalarVar,
     /// Number of LMIs without the bounds on R and S.
-    lmi_count: usize,
+    pub lmi_count: usize,
     /// The solver's answer.
-    solved: Solution,
+    pub solved: Solution,
 }
 
 /// Minimises γ + ε (tr R + tr S) subject to the vertex LMIs, the coupling LMI and
 /// R, S ⪯ β I, in the plant's coordinates.
-fn minimise(parts: &[Partition], options: &LpvOptions) -> Result<Minimised, LpvError> {
+pub(super) fn minimise(parts: &[Partition], options: &LpvOptions) -> Result<Minimised, LpvError> {
     let n = parts[0].a.nrows();
     let mut problem = Problem::new();
     // R, S, then γ: the order of the coordinates is the order the solver sees.

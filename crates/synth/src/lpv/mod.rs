@@ -47,6 +47,7 @@ mod options;
 mod plant;
 pub mod reconstruct;
 mod scaling;
+pub mod timing;
 
 use faer::Mat;
 use lti::StateSpace;

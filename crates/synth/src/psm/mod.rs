@@ -36,8 +36,7 @@ use thiserror::Error;
 mod map;
 mod sampling;
 pub use map::{MappedAffine, Vertex};
-use sampling::energy_order;
-pub use sampling::{ffsms_affine_basis, reconstruction_errors, sample_scheduling};
+pub use sampling::{energy_order, ffsms_affine_basis, reconstruction_errors, sample_scheduling};
 
 pub use formats::{Order, PsmOptions, Scaling};
 

@@ -22,7 +22,7 @@ pub fn reconstruction_errors(singular_values: &[f64]) -> Vec<f64> {
 
 /// The smallest m with Σ_{k≤m} σ_k² ≥ fraction · Σ σ_k² (0 for all-zero σ), i.e. with
 /// e_m² ≤ 1 − fraction.
-pub(super) fn energy_order(singular_values: &[f64], fraction: f64) -> usize {
+pub fn energy_order(singular_values: &[f64], fraction: f64) -> usize {
     let total: f64 = singular_values.iter().map(|s| s * s).sum();
     if !(total > 0.0) {
         return 0;
