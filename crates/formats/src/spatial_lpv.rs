@@ -87,6 +87,8 @@ pub struct SdpTiming {
     pub plant_states: usize,
     /// Decision variables of the SDP.
     pub variables: usize,
+    /// Interior-point iterations the solver took (a stopped solve: those it finished).
+    pub iterations: u32,
     /// Wall-clock seconds of the SDP (assembly and solve).
     pub seconds: f64,
     /// Wall-clock seconds of the step before it (normalisation and each vertex's Riccati
@@ -239,7 +241,7 @@ impl SpatialLpvMeasurement {
     fn timing_table(&self) -> String {
         let mut s = format!(
             "{}\nBudget per SDP: {} s.\n\n| m | vertices | LMIs | plant states | variables | \
-             preparation (s) | SDP (s) | status |\n|---:|---:|---:|---:|---:|---:|---:|---|\n",
+             preparation (s) | SDP (s) | iterations | status |\n|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
             self.timed_problem, self.sdp_budget_s
         );
         for t in &self.timings {
@@ -249,8 +251,15 @@ impl SpatialLpvMeasurement {
                 t.status.clone()
             };
             s.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {status} |\n",
-                t.m, t.vertices, t.lmis, t.plant_states, t.variables, t.preparation_s, t.seconds
+                "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {} | {status} |\n",
+                t.m,
+                t.vertices,
+                t.lmis,
+                t.plant_states,
+                t.variables,
+                t.preparation_s,
+                t.seconds,
+                t.iterations
             ));
         }
         s.push('\n');

@@ -148,7 +148,14 @@ fn study_trajectory() -> JointTrajectory {
 
 #[test]
 fn the_measurement_on_spart_has_consistent_counts() {
-    let mut settings = SpatialLpvSettings::with_weights(paper_weights(7));
+    // A static W_e keeps the vertex plants at 14 states, so that one solver iteration stays
+    // well inside the budget of a test.
+    let mut weights = paper_weights(7);
+    weights.w_e = WeightBlock::Repeat {
+        size: 14,
+        weight: ScalarWeight::Gain(1.0),
+    };
+    let mut settings = SpatialLpvSettings::with_weights(weights);
     settings.samples = 41;
     settings.sdp_budget_s = 2.0;
     let m = measure(&spart(), h_cm(), &study_trajectory(), &settings, &|_| {}).unwrap();
@@ -192,4 +199,22 @@ fn print_the_study_measurement() {
         "{}",
         ron::ser::to_string_pretty(&m, ron::ser::PrettyConfig::default()).unwrap()
     );
+}
+
+/// The same with a static W_e (14-state vertex plants instead of 28), for a fit of the SDP
+/// time against the LMI count where the dynamic W_e's first solve already exceeds the budget.
+#[test]
+#[ignore]
+fn print_the_study_measurement_with_a_static_error_weight() {
+    let mut weights = paper_weights(7);
+    weights.w_e = WeightBlock::Repeat {
+        size: 14,
+        weight: ScalarWeight::Gain(1.0),
+    };
+    let settings = SpatialLpvSettings::with_weights(weights);
+    let m = measure(&spart(), h_cm(), &study_trajectory(), &settings, &|s| {
+        eprintln!("{s}")
+    })
+    .unwrap();
+    println!("{}", m.markdown());
 }

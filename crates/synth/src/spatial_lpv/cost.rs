@@ -138,6 +138,7 @@ pub fn time_orders(
             lmis: solve.lmi_count,
             plant_states,
             variables: solve.report.variables,
+            iterations: solve.report.iterations,
             seconds: solve.solve_s,
             preparation_s: solve.preparation_s,
             status: format!("{:?}", solve.report.status),
