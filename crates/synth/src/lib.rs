@@ -30,6 +30,7 @@ pub mod pipeline;
 pub mod psm;
 pub mod riccati;
 pub mod sdp;
+pub mod spatial_lpv;
 pub mod spatial_mbpd;
 
 pub use error::SynthError;
