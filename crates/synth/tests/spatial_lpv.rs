@@ -1,17 +1,21 @@
 //! The N-joint quasi-LPV factorisation and the LPV/H∞ cost measurement on SPART, each
 //! checked by a route of its own: the factorisation against the reduced model's own
-//! −H⁻¹ (c_h + g_h), its structure against what the momentum implies, and the measurement's
-//! counts against 2^m and 2^(m+1) + 1.
+//! −H⁻¹ (c_h + g_h), its structure against what the momentum implies, the measurement's
+//! counts against 2^m and 2^(m+1) + 1, the fit and the extrapolation against a hand-computed
+//! power law, and the cost file through write and load.
 
 use ffsms::nalgebra::{DMatrix, DVector, Quaternion, UnitQuaternion, Vector3};
 use ffsms::spatial::{Robot, SpatialReducedModel};
 use ffsms::trajectory::JointTrajectory;
 use formats::HinfWeights;
-use formats::spatial_lpv::SpatialLpvSettings;
+use formats::spatial_lpv::{
+    EnergyOrder, FullSolve, IterationTiming, Provenance, SpatialLpvCost, SpatialLpvSettings,
+};
 use formats::weights::{ScalarWeight, WeightBlock};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use synth::spatial_lpv::{SpatialQuasiLpv, measure};
+use synth::spatial_lpv::cost::{extrapolate, fit};
+use synth::spatial_lpv::{SpatialQuasiLpv, measure_reduction, measure_sdp_cost};
 
 fn spart() -> Robot {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/spart_7dof.urdf");
@@ -146,19 +150,16 @@ fn study_trajectory() -> JointTrajectory {
     JointTrajectory::new(&[0.0; 7], &q_fin, 60.0).unwrap()
 }
 
+/// A provenance for tests.
+fn test_provenance() -> Provenance {
+    Provenance::here("test", "2026-01-01", "test machine")
+}
+
 #[test]
-fn the_measurement_on_spart_has_consistent_counts() {
-    // A static W_e keeps the vertex plants at 14 states, so that one solver iteration stays
-    // well inside the budget of a test.
-    let mut weights = paper_weights(7);
-    weights.w_e = WeightBlock::Repeat {
-        size: 14,
-        weight: ScalarWeight::Gain(1.0),
-    };
-    let mut settings = SpatialLpvSettings::with_weights(weights);
+fn the_reduction_on_spart_has_consistent_counts() {
+    let mut settings = SpatialLpvSettings::with_weights(paper_weights(7));
     settings.samples = 41;
-    settings.sdp_budget_s = 2.0;
-    let m = measure(&spart(), h_cm(), &study_trajectory(), &settings, &|_| {}).unwrap();
+    let m = measure_reduction(&spart(), h_cm(), &study_trajectory(), &settings, &|_| {}).unwrap();
     assert_eq!((m.joints, m.states, m.parameters), (7, 14, 98));
     assert!(
         m.factorisation_residual < 1e-9,
@@ -169,52 +170,168 @@ fn the_measurement_on_spart_has_consistent_counts() {
     assert_eq!(m.singular_values.len(), 41);
     assert!(m.singular_values.windows(2).all(|w| w[0] >= w[1]));
     assert!(m.reconstruction_errors.windows(2).all(|w| w[0] >= w[1]));
-    assert!(!m.timings.is_empty());
-    for (k, t) in m.timings.iter().enumerate() {
-        assert_eq!(t.m, k);
-        assert_eq!(t.vertices, 1 << k);
-        assert_eq!(t.lmis, (1 << (k + 1)) + 1);
-    }
     for o in &m.energy_orders {
         assert_eq!(o.vertices, Some(1 << o.m));
         assert_eq!(o.lmis, Some((1 << (o.m + 1)) + 1));
+        assert!((o.log10_lmis - ((1u64 << (o.m + 1)) as f64 + 1.0).log10()).abs() < 1e-12);
     }
     assert!(m.energy_orders[0].m <= m.energy_orders[1].m);
-    let report = m.markdown();
-    assert!(report.contains("98 scheduling parameters") || report.contains("= 98 scheduling"));
+    let report = m.markdown(None);
+    assert!(report.contains("= 98 scheduling"));
+    assert!(report.contains("cargo xtask lpv-cost"));
 }
 
-/// The study's measurement (601 samples, 10 s budget); run with
-/// `cargo test --release -p synth --test spatial_lpv -- --ignored --nocapture`.
 #[test]
-#[ignore]
-fn print_the_study_measurement() {
-    let settings = SpatialLpvSettings::with_weights(paper_weights(7));
-    let m = measure(&spart(), h_cm(), &study_trajectory(), &settings, &|s| {
-        eprintln!("{s}")
-    })
-    .unwrap();
-    println!("{}", m.markdown());
-    println!(
-        "{}",
-        ron::ser::to_string_pretty(&m, ron::ser::PrettyConfig::default()).unwrap()
-    );
-}
-
-/// The same with a static W_e (14-state vertex plants instead of 28), for a fit of the SDP
-/// time against the LMI count where the dynamic W_e's first solve already exceeds the budget.
-#[test]
-#[ignore]
-fn print_the_study_measurement_with_a_static_error_weight() {
+fn the_sdp_cost_on_spart_has_consistent_counts() {
+    // A static W_e keeps the vertex plants at 14 states and one iteration per point keeps
+    // the test short; the budgets stop it after a few points.
     let mut weights = paper_weights(7);
     weights.w_e = WeightBlock::Repeat {
         size: 14,
         weight: ScalarWeight::Gain(1.0),
     };
-    let settings = SpatialLpvSettings::with_weights(weights);
-    let m = measure(&spart(), h_cm(), &study_trajectory(), &settings, &|s| {
+    let mut settings = SpatialLpvSettings::with_weights(weights);
+    settings.samples = 41;
+    settings.timing_iterations = 1;
+    settings.sdp_budget_s = 2.0;
+    settings.full_solve_limit_s = 2.0;
+    let (robot, trajectory) = (spart(), study_trajectory());
+    let c = measure_sdp_cost(&robot, h_cm(), &trajectory, &settings, test_provenance(), &|_| {}).unwrap();
+    assert_eq!(
+        (c.joints, c.plant_states, c.robot.as_str()),
+        (7, 14, robot.name.as_str())
+    );
+    assert_eq!(c.full_solve.lmis, 3);
+    assert!(c.full_solve.iterations > 0);
+    assert!(!c.points.is_empty());
+    for (k, p) in c.points.iter().enumerate() {
+        assert_eq!((p.m, p.vertices, p.lmis), (k, 1 << k, (1 << (k + 1)) + 1));
+        assert!(p.iterations <= 1 && p.seconds_per_iteration >= 0.0);
+    }
+    // Every point but the last is complete (the last may have been stopped by the budget).
+    assert!(c.points.iter().rev().skip(1).all(|p| p.complete));
+    let reduction = measure_reduction(&robot, h_cm(), &trajectory, &settings, &|_| {}).unwrap();
+    assert_eq!(c.extrapolations.len(), reduction.energy_orders.len());
+    for (e, o) in c.extrapolations.iter().zip(&reduction.energy_orders) {
+        assert_eq!((e.m, e.iterations), (o.m, c.full_solve.iterations));
+        assert_eq!(e.iterations_lower_bound, !c.full_solve.converged);
+        assert_eq!(e.seconds.is_some(), c.fit.is_some());
+    }
+    let report = reduction.markdown(Some(&c));
+    assert!(report.contains("Per-iteration timing"));
+    assert!(report.contains("one SDP of the synthesis"));
+}
+
+/// A point of a synthetic timing.
+fn point(m: usize, seconds_per_iteration: f64, complete: bool) -> IterationTiming {
+    IterationTiming {
+        m,
+        vertices: 1 << m,
+        lmis: (1 << (m + 1)) + 1,
+        variables: 0,
+        iterations: 2,
+        seconds_per_iteration,
+        preparation_s: 0.0,
+        total_s: 2.0 * seconds_per_iteration,
+        complete,
+    }
+}
+
+/// A full solve of `iterations` iterations.
+fn full(iterations: u32, converged: bool) -> FullSolve {
+    FullSolve {
+        converged,
+        iterations,
+        seconds: 1.0,
+        solver_seconds: 1.0,
+        preparation_s: 0.0,
+        status: "Solved".into(),
+        lmis: 3,
+        variables: 0,
+        limit_s: 10.0,
+    }
+}
+
+#[test]
+fn the_fit_and_the_extrapolation_reproduce_a_hand_computed_power_law() {
+    // t_it = 0.5 s · L^1.5 at L = 3, 5, 9, 17; an incomplete point off the law is ignored.
+    let law = |l: f64| 0.5 * l * l.sqrt();
+    let mut points: Vec<IterationTiming> = (0..4)
+        .map(|m| point(m, law(((1 << (m + 1)) + 1) as f64), true))
+        .collect();
+    points.push(point(4, 1e6, false));
+    let f = fit(&points).unwrap();
+    assert_eq!(f.points, 4);
+    assert!((f.a - 0.5).abs() < 1e-12 && (f.b - 1.5).abs() < 1e-12, "{f:?}");
+    // m = 6: L = 129, t_it = 0.5 · 129^1.5 = 732.57…; 30 iterations.
+    let order = |m: usize| EnergyOrder {
+        fraction: 0.999,
+        m,
+        reconstruction_error: 0.0,
+        vertices: Some(1 << m),
+        lmis: Some((1 << (m + 1)) + 1),
+        log10_lmis: (((1u64 << (m + 1)) + 1) as f64).log10(),
+    };
+    let e = extrapolate(Some(&f), &full(30, true), &[order(6)]);
+    let t_it = 0.5 * 129f64 * 129f64.sqrt();
+    assert!((e[0].seconds_per_iteration.unwrap() - t_it).abs() < 1e-9 * t_it);
+    assert!((e[0].seconds.unwrap() - 30.0 * t_it).abs() < 1e-9 * 30.0 * t_it);
+    assert!(!e[0].iterations_lower_bound);
+    // A solve that did not converge gives a lower bound; without a fit there is no time.
+    let e = extrapolate(None, &full(12, false), &[order(8)]);
+    assert!(e[0].iterations_lower_bound && e[0].seconds.is_none() && e[0].iterations == 12);
+    // One complete point is no fit.
+    assert!(fit(&points[..1]).is_none());
+}
+
+#[test]
+fn a_cost_file_survives_write_and_load() {
+    let law = |l: f64| 0.25 * l;
+    let points: Vec<IterationTiming> = (0..3)
+        .map(|m| point(m, law(((1 << (m + 1)) + 1) as f64), true))
+        .collect();
+    let f = fit(&points);
+    let settings = SpatialLpvSettings::with_weights(paper_weights(7));
+    let order = EnergyOrder {
+        fraction: 0.9999,
+        m: 8,
+        reconstruction_error: 1e-3,
+        vertices: Some(256),
+        lmis: Some(513),
+        log10_lmis: 513f64.log10(),
+    };
+    let full = full(40, false);
+    let cost = SpatialLpvCost {
+        weights: settings.weights_summary(),
+        robot: "spart".into(),
+        joints: 7,
+        plant_states: 28,
+        extrapolations: extrapolate(f.as_ref(), &full, &[order]),
+        full_solve: full,
+        timing_iterations: 2,
+        sdp_budget_s: 600.0,
+        points,
+        fit: f,
+        timed_problem: "the γ problem".into(),
+        provenance: test_provenance(),
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cost.ron");
+    assert_eq!(cost.write(&path).unwrap(), path);
+    assert_eq!(SpatialLpvCost::load(&path).unwrap(), cost);
+}
+
+/// The study's reduction and SDP cost (601 samples, the default budgets: up to 25 min); run
+/// with `cargo test --release -p synth --test spatial_lpv -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn print_the_study_measurement() {
+    let settings = SpatialLpvSettings::with_weights(paper_weights(7));
+    let (robot, trajectory) = (spart(), study_trajectory());
+    let m = measure_reduction(&robot, h_cm(), &trajectory, &settings, &|_| {}).unwrap();
+    let c = measure_sdp_cost(&robot, h_cm(), &trajectory, &settings, test_provenance(), &|s| {
         eprintln!("{s}")
     })
     .unwrap();
-    println!("{}", m.markdown());
+    println!("{}", m.markdown(Some(&c)));
 }

@@ -8,11 +8,17 @@
 //! 3. PSM of the samples ([`crate::psm`], max-deviation scaling): the singular values and the
 //!    m that retains each requested energy fraction; the polytopic design would then have
 //!    2^m vertices and 2^(m+1) + 1 LMIs (Section IV.3).
-//! 4. The γ SDP of that design for m = 0, 1, … within a time budget, and the fit
-//!    t ≈ a · L^b that extrapolates it to the m of step 3 ([`cost`]).
+//! 4. The cost of one γ SDP of that design ([`cost`]): a full solve at m = 0 for the iteration
+//!    count, a few timed iterations at m = 0, 1, … within a budget, the fit t_it ≈ a · L^b of
+//!    the seconds per iteration, and the extrapolation iterations × t_it(L) to the m of step 3.
+//!    It is the cost of one SDP; a full synthesis (confirmation, bisection, centring,
+//!    per-vertex reconstruction) solves several.
 //!
-//! [`measure`] runs the four steps into a [`SpatialLpvMeasurement`], whose
-//! [`SpatialLpvMeasurement::markdown`] is the report section.
+//! [`measure_reduction`] runs steps 1–3 into a [`SpatialLpvMeasurement`] (fast: a fraction of
+//! a second in release for 601 samples, so that `cargo xtask evaluate` runs it live);
+//! [`measure_sdp_cost`] runs them again and step 4 into a [`SpatialLpvCost`] (slow: up to
+//! `full_solve_limit_s + sdp_budget_s`, for `cargo xtask lpv-cost`).
+//! [`SpatialLpvMeasurement::markdown`] renders both as the report section.
 
 pub mod cost;
 pub mod factorisation;
@@ -22,12 +28,17 @@ use ffsms::ModelError;
 use ffsms::nalgebra::Vector3;
 use ffsms::spatial::{Robot, RobotError};
 use ffsms::trajectory::JointTrajectory;
-use formats::spatial_lpv::{EnergyOrder, SpatialLpvMeasurement, SpatialLpvSettings};
+use std::time::Instant;
+
+use formats::CheckedWeights;
+use formats::spatial_lpv::{
+    EnergyOrder, Provenance, SpatialLpvCost, SpatialLpvMeasurement, SpatialLpvSettings,
+};
 use thiserror::Error;
 
 use crate::lpv::LpvError;
 use crate::mbpd_hinf::MbPdHinfError;
-use crate::psm::{MAX_VERTEX_ORDER, Psm, PsmError, energy_order};
+use crate::psm::{Psm, PsmError, energy_order};
 
 pub use factorisation::{Factorisation, SpatialQuasiLpv};
 
@@ -87,12 +98,13 @@ const FACTORISATION: &str = "Factorisation (extension of (48) to N joints): x = 
     The choice is not unique (C up to S with S q̇ = 0, K up to matrices annihilating q).";
 
 /// The timed SDP in words, for the report.
-const TIMED_PROBLEM: &str = "Timed: one SDP per m, the γ problem of the polytopic synthesis \
-    (synth::lpv, as hinfgs: minimise γ over R, S subject to the 2^(m+1) vertex LMIs and the \
-    coupling LMI, R, S ⪯ βI), on the vertex plants normalised and scaled by the largest vertex \
-    Riccati γ_opt (the preparation). A full synthesis solves several SDPs of this size \
-    (confirmation, bisection, centring) and one smaller SDP per vertex, so this is a lower bound \
-    on its cost.";
+const TIMED_PROBLEM: &str = "Timed: the γ problem of the polytopic synthesis (synth::lpv, as \
+    hinfgs: minimise γ over R, S subject to the 2^(m+1) vertex LMIs and the coupling LMI, \
+    R, S ⪯ βI) on the 2^m vertex plants, normalised and scaled by the largest vertex Riccati \
+    γ_opt (the preparation), solved by clarabel. The figures below are the cost of one SDP of \
+    the synthesis: a full synthesis solves several of this size (confirmation, bisection, \
+    centring) and one smaller SDP per vertex (reconstruction), so they are a lower bound on \
+    its cost.";
 
 fn check_settings(settings: &SpatialLpvSettings) -> Result<(), SpatialLpvError> {
     let invalid = |field, value, reason| Err(SpatialLpvError::Invalid { field, value, reason });
@@ -110,6 +122,16 @@ fn check_settings(settings: &SpatialLpvSettings) -> Result<(), SpatialLpvError> 
             "must be positive and finite (s)",
         );
     }
+    if settings.timing_iterations == 0 {
+        return invalid("timing_iterations", 0.0, "at least one iteration is needed");
+    }
+    if !(settings.full_solve_limit_s > 0.0 && settings.full_solve_limit_s.is_finite()) {
+        return invalid(
+            "full_solve_limit_s",
+            settings.full_solve_limit_s,
+            "must be positive and finite (s)",
+        );
+    }
     match settings
         .energy_fractions
         .iter()
@@ -120,15 +142,21 @@ fn check_settings(settings: &SpatialLpvSettings) -> Result<(), SpatialLpvError> 
     }
 }
 
-/// The measurement of the module documentation for `robot` at angular momentum `h_cm`
-/// (N m s, inertial axes) along `trajectory`, telling `progress` what it does.
-pub fn measure(
+/// Steps 1–3 with what step 4 needs of them.
+struct Reduction {
+    measurement: SpatialLpvMeasurement,
+    rho: Vec<Vec<f64>>,
+    weights: CheckedWeights,
+}
+
+fn reduce(
     robot: &Robot,
     h_cm: Vector3<f64>,
     trajectory: &JointTrajectory,
     settings: &SpatialLpvSettings,
     progress: &dyn Fn(&str),
-) -> Result<SpatialLpvMeasurement, SpatialLpvError> {
+) -> Result<Reduction, SpatialLpvError> {
+    let start = Instant::now();
     check_settings(settings)?;
     let mut lpv = SpatialQuasiLpv::new(robot, h_cm)?;
     let n = lpv.dof();
@@ -146,26 +174,11 @@ pub fn measure(
     ));
     let samples = sampling::sample_trajectory(&mut lpv, trajectory, settings.samples)?;
     let psm = Psm::fit(&samples.rho, &cost::psm_options(0))?;
-    let orders: Vec<usize> = settings
-        .energy_fractions
-        .iter()
-        .map(|&f| energy_order(&psm.singular_values, f))
-        .collect();
-    let timings = cost::time_orders(
-        &samples.rho,
-        n,
-        &weights,
-        settings.sdp_budget_s,
-        MAX_VERTEX_ORDER,
-        progress,
-    )?;
-    let fit = cost::fit(&timings);
     let energy_orders = settings
         .energy_fractions
         .iter()
-        .zip(orders)
-        .map(|(&fraction, m)| {
-            let log10_lmis = cost::lmi_count(m).log10();
+        .map(|&fraction| {
+            let m = energy_order(&psm.singular_values, fraction);
             let exact = |shift: usize| 1u64.checked_shl((m + shift) as u32).filter(|_| m + shift < 64);
             EnergyOrder {
                 fraction,
@@ -173,12 +186,11 @@ pub fn measure(
                 reconstruction_error: psm.reconstruction_errors[m],
                 vertices: exact(0),
                 lmis: exact(1).map(|v| v + 1),
-                log10_lmis,
-                extrapolated_s: fit.map(|f| f.predict_log10(log10_lmis)),
+                log10_lmis: cost::lmi_count(m).log10(),
             }
         })
         .collect();
-    Ok(SpatialLpvMeasurement {
+    let measurement = SpatialLpvMeasurement {
         joints: n,
         states: 2 * n,
         parameters: 2 * n * n,
@@ -189,10 +201,78 @@ pub fn measure(
         singular_values: psm.singular_values,
         reconstruction_errors: psm.reconstruction_errors,
         energy_orders,
-        timings,
-        fit,
-        sdp_budget_s: settings.sdp_budget_s,
+        seconds: start.elapsed().as_secs_f64(),
         factorisation: FACTORISATION.to_string(),
+    };
+    Ok(Reduction {
+        measurement,
+        rho: samples.rho,
+        weights,
+    })
+}
+
+/// Steps 1–3 of the module documentation for `robot` at angular momentum `h_cm` (N m s,
+/// inertial axes) along `trajectory`: the factorisation, ρ along the trajectory, PSM and the
+/// m of each energy fraction (no SDP), telling `progress` what it does.
+pub fn measure_reduction(
+    robot: &Robot,
+    h_cm: Vector3<f64>,
+    trajectory: &JointTrajectory,
+    settings: &SpatialLpvSettings,
+    progress: &dyn Fn(&str),
+) -> Result<SpatialLpvMeasurement, SpatialLpvError> {
+    Ok(reduce(robot, h_cm, trajectory, settings, progress)?.measurement)
+}
+
+/// Step 4 of the module documentation (after steps 1–3, which it needs for the samples and
+/// the orders): the cost of one γ SDP of the LPV/H∞ design at the m of each energy fraction,
+/// measured here (`provenance` says where and when). Slow: the full solve runs for up to
+/// `settings.full_solve_limit_s`, the per-iteration timing for up to `settings.sdp_budget_s`.
+pub fn measure_sdp_cost(
+    robot: &Robot,
+    h_cm: Vector3<f64>,
+    trajectory: &JointTrajectory,
+    settings: &SpatialLpvSettings,
+    provenance: Provenance,
+    progress: &dyn Fn(&str),
+) -> Result<SpatialLpvCost, SpatialLpvError> {
+    let Reduction {
+        measurement,
+        rho,
+        weights,
+    } = reduce(robot, h_cm, trajectory, settings, progress)?;
+    let n = measurement.joints;
+    progress(&format!(
+        "m = 0: the full γ SDP (limit {} s)",
+        settings.full_solve_limit_s
+    ));
+    let (full, plant_states) = cost::full_solve(&rho, n, &weights, settings.full_solve_limit_s)?;
+    progress(&format!(
+        "m = 0: {} after {} iterations in {:.1} s",
+        full.status, full.iterations, full.seconds
+    ));
+    let points = cost::time_iterations(
+        &rho,
+        n,
+        &weights,
+        settings.timing_iterations,
+        settings.sdp_budget_s,
+        progress,
+    )?;
+    let fit = cost::fit(&points);
+    let extrapolations = cost::extrapolate(fit.as_ref(), &full, &measurement.energy_orders);
+    Ok(SpatialLpvCost {
+        weights: settings.weights_summary(),
+        robot: robot.name.clone(),
+        joints: n,
+        plant_states,
+        full_solve: full,
+        timing_iterations: settings.timing_iterations,
+        sdp_budget_s: settings.sdp_budget_s,
+        points,
+        fit,
+        extrapolations,
         timed_problem: TIMED_PROBLEM.to_string(),
+        provenance,
     })
 }
