@@ -12,6 +12,7 @@ mod evaluate;
 mod evaluate_spatial;
 mod hinf_text;
 mod inspect;
+mod lpv_cost;
 mod model;
 mod model_spatial;
 mod simulate;
@@ -57,6 +58,9 @@ enum Command {
     Analyze(analyze::Args),
     /// Run the H∞ synthesis on the COMPleib benchmark plants and judge every result.
     BenchHinf(bench_hinf::Args),
+    /// Measure what one γ SDP of LPV/H∞ would cost on a spatial scenario's arm (slow) and
+    /// write it to the cost file the report reads.
+    LpvCost(lpv_cost::Args),
 }
 
 fn main() -> ExitCode {
@@ -70,6 +74,7 @@ fn main() -> ExitCode {
         Command::Evaluate(args) => evaluate::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::BenchHinf(args) => bench_hinf::run(args),
+        Command::LpvCost(args) => lpv_cost::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
