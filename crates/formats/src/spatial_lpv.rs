@@ -444,7 +444,7 @@ impl SpatialLpvMeasurement {
             })
             .unwrap_or_default();
         let time = if times.is_empty() {
-            "each SDP of the design would take an unmeasured time".to_string()
+            "the time of each SDP of the design was not measured here".to_string()
         } else {
             format!(
                 "each SDP of the design (a full synthesis solves several) would take about {} \

@@ -321,6 +321,18 @@ fn a_cost_file_survives_write_and_load() {
     assert_eq!(SpatialLpvCost::load(&path).unwrap(), cost);
 }
 
+/// The study's reduction alone (601 samples) and its time, which `cargo xtask evaluate` pays
+/// live; run with `cargo test --release -p synth --test spatial_lpv -- --ignored --nocapture
+/// the_study_reduction`.
+#[test]
+#[ignore]
+fn print_the_study_reduction() {
+    let settings = SpatialLpvSettings::with_weights(paper_weights(7));
+    let m = measure_reduction(&spart(), h_cm(), &study_trajectory(), &settings, &|_| {}).unwrap();
+    println!("{}", m.markdown(None));
+    println!("reduction: {:.3} s", m.seconds);
+}
+
 /// The study's reduction and SDP cost (601 samples, the default budgets: up to 25 min); run
 /// with `cargo test --release -p synth --test spatial_lpv -- --ignored --nocapture`.
 #[test]
