@@ -73,8 +73,7 @@ fn to_json(file: &ControllerFile) -> Value {
         "toolchain": file.toolchain,
         "synthesis_time_s": file.synthesis_time_s,
     });
-    if let Some(m) = file.controller.mbpd() {
-        let d = &m.design;
+    if let Some(d) = file.controller.mbpd_design() {
         v["kp"] = json!(d.kp);
         v["kd"] = json!(d.kd);
         v["omega_panel"] = json!(d.omega_panel);
@@ -86,7 +85,14 @@ fn to_json(file: &ControllerFile) -> Value {
         v["model_coriolis"] = json!(d.model_coriolis);
         v["space"] = serde_json::to_value(d.space).unwrap_or(Value::Null);
         v["notes"] = json!(d.notes);
+    }
+    if let Some(m) = file.controller.mbpd() {
         v["model"] = serde_json::to_value(&m.model).unwrap_or(Value::Null);
+    }
+    if let Some(m) = file.controller.spatial_mbpd() {
+        v["robot"] = serde_json::to_value(&m.robot).unwrap_or(Value::Null);
+        v["appendages"] = serde_json::to_value(m.appendages).unwrap_or(Value::Null);
+        v["joints"] = json!(m.robot.dof());
     }
     if let Some(h) = file.controller.hinf() {
         v["gamma"] = json!(h.gamma);
@@ -148,8 +154,10 @@ fn print_summary(file: &ControllerFile) {
         t.commit.as_deref().unwrap_or("commit unknown"),
         t.rustc
     );
-    if let Some(m) = file.controller.mbpd() {
-        let d = &m.design;
+    if let Some(m) = file.controller.spatial_mbpd() {
+        println!("robot        {:?}, N = {} joints", m.robot.name, m.robot.dof());
+    }
+    if let Some(d) = file.controller.mbpd_design() {
         println!("K_P, K_D     {:?}, {:?}", d.kp, d.kd);
         println!(
             "frequencies  omega_panel {:.6e}, omega_slosh {:.6e}, omega_res {:.6e}, omega_h {:.6e} rad/s",

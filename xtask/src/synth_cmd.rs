@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use formats::Design;
-use formats::controller_file::{HinfController, MbPdController, PolytopicController};
+use formats::MbPdDesign;
+use formats::controller_file::{HinfController, PolytopicController};
 
 /// Arguments of `synth`.
 #[derive(clap::Args)]
@@ -36,8 +37,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .with_context(|| format!("writing the controller of {}", args.design.display()))?;
     if !args.quiet {
         println!("design       {} ({})", file.name, file.controller.kind_name());
-        if let Some(m) = file.controller.mbpd() {
-            print_mbpd(m);
+        if let Some(d) = file.controller.mbpd_design() {
+            print_mbpd(d);
+        }
+        if let Some(m) = file.controller.spatial_mbpd() {
+            println!("robot        {:?}, N = {} joints", m.robot.name, m.robot.dof());
         }
         if let Some(h) = file.controller.hinf() {
             if args.trace {
@@ -54,8 +58,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_mbpd(m: &MbPdController) {
-    let d = &m.design;
+fn print_mbpd(d: &MbPdDesign) {
     println!("omega_panel  {:.6e} rad/s  (11) with Table II", d.omega_panel);
     println!("omega_slosh  {:.6e} rad/s  (11)", d.omega_slosh);
     println!("omega_res    {:.6e} rad/s  (10)", d.omega_res);

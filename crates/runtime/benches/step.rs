@@ -106,6 +106,35 @@ fn spatial_step(c: &mut Criterion) {
     c.bench_function("spatial_mbpd_step_n7", |b| {
         b.iter(|| law.step(black_box(&m), black_box(&r)).map(|t| t[0]))
     });
+    // MB-PD/H∞ with a controller of the size designs/spatial_mbpd_hinf.ron gives (49 states,
+    // 14 inputs, 7 outputs), dense: the step multiplies by the whole [A B; C D].
+    let order = 49;
+    let controller = lti::StateSpace::new(
+        lti::Matrix::from_fn(order, order, |i, j| {
+            if i == j {
+                -1.0 - i as f64
+            } else {
+                0.01 * ((i * 7 + j * 3) % 11) as f64
+            }
+        }),
+        lti::Matrix::from_fn(order, 14, |i, j| 0.1 * ((i + 2 * j) % 5) as f64),
+        lti::Matrix::from_fn(7, order, |i, j| 0.1 * ((3 * i + j) % 7) as f64),
+        lti::Matrix::from_fn(7, 14, |i, j| 0.01 * ((i + j) % 3) as f64),
+    )
+    .unwrap();
+    let mbpd = runtime::SpatialMbPdLaw::new(
+        &robot,
+        &[4.0; 7],
+        &[4.0; 7],
+        nalgebra::Vector3::new(2.0, -1.5, 3.0),
+    )
+    .unwrap()
+    .with_coriolis(false);
+    let mut law =
+        runtime::SpatialMbPdHinfLaw::new(mbpd, &controller, 1e-3, runtime::Discretisation::Tustin).unwrap();
+    c.bench_function("spatial_mbpd_hinf_step_n7", |b| {
+        b.iter(|| law.step(black_box(&m), black_box(&r)).map(|t| t[0]))
+    });
 }
 
 criterion_group!(benches, step, spatial_step);

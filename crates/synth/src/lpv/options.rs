@@ -57,7 +57,12 @@ pub(super) fn validate(o: &LpvOptions) -> Result<(), LpvError> {
         "must be at most 20",
     )?;
     if let Some(t) = o.sdp.time_limit_s {
-        check("sdp.time_limit_s", t, t > 0.0, "must be positive and finite (seconds)")?;
+        check(
+            "sdp.time_limit_s",
+            t,
+            t > 0.0,
+            "must be positive and finite (seconds)",
+        )?;
     }
     check(
         "sdp.tolerance",
