@@ -230,8 +230,8 @@ fn scenario_text(study: &SpatialStudy) -> String {
         f.appendages.display(),
         if a.panel.is_some() { "yes" } else { "no" },
         if a.slosh.is_some() { "yes" } else { "no" },
-        f.panel,
-        f.slosh,
+        if f.panel { "yes" } else { "no" },
+        if f.slosh { "yes" } else { "no" },
         deg(&f.q_in_rad),
         deg(&f.q_fin_rad),
         f.duration_s,
@@ -261,6 +261,22 @@ pub fn markdown(study: &SpatialStudy, lpv: Option<&str>) -> String {
         scenario_text(study),
         designs_table(study)
     );
+    let blocks = study
+        .outcomes
+        .iter()
+        .filter_map(|o| o.controller.file.controller.hinf())
+        .map(|h| h.certificate.closed_loop_blocks)
+        .max();
+    if let Some(blocks) = blocks.filter(|b| *b > 1) {
+        let _ = write!(
+            s,
+            "\nThe generalized plant is the direct sum of {blocks} identical single-joint blocks after a \
+             permutation (diagonal weights, decoupled error dynamics (14)). The synthesis found that from \
+             its zero pattern, ran the γ-iteration on one block and assembled the block-diagonal \
+             controller; the certificate is computed on the whole closed loop (poles, level-set norm, \
+             bounded-real lemma and frequency sweep, each over the closed loop's own decoupled blocks).\n"
+        );
+    }
     s.push_str("\n## The four criteria, measured\n\n");
     s.push_str(&criteria_table(study));
     if let Some(c) = claim(study) {

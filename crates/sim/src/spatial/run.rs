@@ -163,11 +163,12 @@ impl SpatialSetup {
             });
         }
         let (robot, appendages) = if options.ideal {
-            let model = &file.controller.spatial_mbpd().map(|m| m.robot.clone());
-            (
-                model.clone().unwrap_or_else(|| self.robot.clone()),
-                BaseAppendages::default(),
-            )
+            // The controller's own model: its robot, no appendages.
+            let robot = file
+                .controller
+                .spatial_mbpd()
+                .map_or_else(|| self.robot.clone(), |m| m.robot.clone());
+            (robot, BaseAppendages::default())
         } else {
             let variation = SpatialVariation {
                 spread: f.uncertainty.spread,
