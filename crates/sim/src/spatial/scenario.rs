@@ -67,6 +67,10 @@ pub struct SpatialScenarioFile {
     pub hinf_discretisation: HinfDiscretisation,
     /// Rate of the time series written to CSV files and plotted (Hz).
     pub record_rate_hz: f64,
+    /// What LPV/H∞ would cost on this arm (the report's LPV section): samples along the
+    /// trajectory, the energy fractions of the PSM order, the SDP timing budget and the
+    /// weights of the vertex plants.
+    pub lpv: formats::spatial_lpv::SpatialLpvSettings,
     /// What a controller must achieve to be ranked; none when absent.
     #[serde(default)]
     pub requirements: Requirements,
