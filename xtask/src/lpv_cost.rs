@@ -1,6 +1,6 @@
-//! `cargo xtask lpv-cost [--scenario designs/spatial_scenario.ron] [--settings
-//! designs/spatial_lpv_settings.ron] [--out designs/spatial_lpv_cost.ron] [--budget S]
-//! [--machine TEXT] [--quiet]`: what one γ SDP of LPV/H∞ would cost on the scenario's arm
+//! `cargo xtask lpv-cost [--scenario designs/spatial_scenario.ron] [--out
+//! designs/spatial_lpv_cost.ron] [--budget S] [--machine TEXT] [--quiet]`: what one γ SDP of
+//! LPV/H∞ would cost on the scenario's arm with the scenario's `lpv` settings
 //! (`synth::spatial_lpv::measure_sdp_cost`), written to a file that the report reads.
 
 use std::path::PathBuf;
@@ -10,18 +10,16 @@ use anyhow::Context;
 use ffsms::nalgebra::Vector3;
 use ffsms::spatial::Robot;
 use ffsms::trajectory::JointTrajectory;
-use formats::spatial_lpv::{Provenance, SpatialLpvSettings};
+use formats::spatial_lpv::Provenance;
 use sim::spatial::SpatialScenario;
 
 /// Arguments of `lpv-cost`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The spatial scenario: robot, h_cm and the trajectory.
+    /// The spatial scenario: robot, h_cm, the trajectory and the `lpv` settings (weights,
+    /// samples, budgets).
     #[arg(long, default_value = "designs/spatial_scenario.ron")]
     scenario: PathBuf,
-    /// The measurement's settings (RON, `SpatialLpvSettings`: weights, samples, budgets).
-    #[arg(long, default_value = "designs/spatial_lpv_settings.ron")]
-    settings: PathBuf,
     /// The cost file written (atomically, at the end).
     #[arg(long, default_value = "designs/spatial_lpv_cost.ron")]
     out: PathBuf,
@@ -39,7 +37,7 @@ pub struct Args {
 /// Measures and writes the cost file, then prints a summary.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let scenario = SpatialScenario::load(&args.scenario)?;
-    let mut settings = SpatialLpvSettings::load(&args.settings)?;
+    let mut settings = scenario.file.lpv.clone();
     if let Some(budget) = args.budget {
         settings.sdp_budget_s = budget;
     }

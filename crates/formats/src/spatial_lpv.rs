@@ -78,12 +78,6 @@ impl SpatialLpvSettings {
         }
     }
 
-    /// Reads a settings file (RON, the content of a scenario's `lpv` field on its own).
-    pub fn load(path: &Path) -> Result<Self, FormatError> {
-        let text = std::fs::read_to_string(path).map_err(io(path))?;
-        parse_ron(path, &text)
-    }
-
     /// The weights in one line, `W_u = Repeat(size: 7, weight: Gain(1e-7)), W_e = …`.
     pub fn weights_summary(&self) -> String {
         let w = &self.weights;
@@ -243,7 +237,8 @@ pub struct Extrapolation {
     pub log10_lmis: f64,
     /// The iterations it is charged: those of the full m = 0 solve.
     pub iterations: u32,
-    /// Whether that count is a lower bound (the full solve did not converge within its limit).
+    /// Whether that count is a lower bound (the full solve did not converge: stopped by its
+    /// limit or by a numerical failure).
     pub iterations_lower_bound: bool,
     /// t_it(L) of the fit (s); `None` without a fit.
     pub seconds_per_iteration: Option<f64>,
@@ -433,8 +428,12 @@ impl SpatialLpvMeasurement {
                     .filter_map(|e| {
                         e.seconds.map(|t| {
                             format!(
-                                "{}{} at m = {}",
-                                if e.iterations_lower_bound { "at least " } else { "" },
+                                "{} {} at m = {}",
+                                if e.iterations_lower_bound {
+                                    "at least"
+                                } else {
+                                    "about"
+                                },
                                 duration(t),
                                 e.m
                             )
@@ -447,7 +446,7 @@ impl SpatialLpvMeasurement {
             "the time of each SDP of the design was not measured here".to_string()
         } else {
             format!(
-                "each SDP of the design (a full synthesis solves several) would take about {} \
+                "each SDP of the design (a full synthesis solves several) would take {} \
                  here (extrapolated from the per-iteration timing)",
                 times.join(" and ")
             )
@@ -480,7 +479,8 @@ impl SpatialLpvCost {
         );
         s.push_str(&format!(
             "Full γ SDP at m = 0 (1 vertex, {} LMIs, {} variables; limit {} s): {} after {} \
-             iterations in {:.1} s (solver {:.1} s, preparation {:.3} s), status {}.\n\n",
+             iterations in {:.1} s (solver {:.1} s, {:.3} s per iteration on average with its \
+             initialisation; preparation {:.3} s), status {}.\n\n",
             f.lmis,
             f.variables,
             f.limit_s,
@@ -492,6 +492,7 @@ impl SpatialLpvCost {
             f.iterations,
             f.seconds,
             f.solver_seconds,
+            f.solver_seconds / f64::from(f.iterations.max(1)),
             f.preparation_s,
             f.status
         ));
@@ -527,12 +528,14 @@ impl SpatialLpvCost {
             format!("the {} iterations of the full m = 0 solve", f.iterations)
         } else {
             format!(
-                "the {} iterations the full m = 0 solve ran before its limit, a lower bound",
-                f.iterations
+                "the {} iterations the full m = 0 solve ran before it stopped without converging \
+                 ({}), a lower bound",
+                f.iterations, f.status
             )
         };
         s.push_str(&format!(
-            "Extrapolated cost of one γ SDP at the m of each energy fraction, {charged} × t_it(L). \
+            "Extrapolated cost of one γ SDP at the m of each energy fraction: iterations × t_it(L), \
+             with {charged}. \
              This is one SDP of the synthesis: a full synthesis (confirmation, bisection, \
              centring, per-vertex reconstruction) solves several.\n\n| retained energy | m | \
              vertices | LMIs | t_it (s) | one SDP (s) | (h) | (years) |\n\

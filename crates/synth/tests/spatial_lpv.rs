@@ -333,6 +333,19 @@ fn print_the_study_reduction() {
     println!("reduction: {:.3} s", m.seconds);
 }
 
+/// The report section of the study's reduction with the committed cost file
+/// (designs/spatial_lpv_cost.ron, written by `cargo xtask lpv-cost`); run with
+/// `cargo test --release -p synth --test spatial_lpv -- --ignored --nocapture cost_file`.
+#[test]
+#[ignore]
+fn print_the_report_section_with_the_cost_file() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/spatial_lpv_cost.ron");
+    let cost = SpatialLpvCost::load(&path).unwrap();
+    let settings = SpatialLpvSettings::with_weights(paper_weights(7));
+    let m = measure_reduction(&spart(), h_cm(), &study_trajectory(), &settings, &|_| {}).unwrap();
+    println!("{} MB-PD/H∞ took X ms here.", m.markdown(Some(&cost)));
+}
+
 /// The study's reduction and SDP cost (601 samples, the default budgets: up to 25 min); run
 /// with `cargo test --release -p synth --test spatial_lpv -- --ignored --nocapture`.
 #[test]

@@ -142,6 +142,9 @@ pub fn time_iterations(
     let mut points: Vec<IterationTiming> = Vec::new();
     for m in 0..=MAX_VERTEX_ORDER.min(available) {
         let remaining = budget_s - start.elapsed().as_secs_f64();
+        if remaining <= 0.0 {
+            break;
+        }
         if let (Some(f), Some(last)) = (fit(&points), points.last()) {
             let predicted = last.total_s * f.predict(lmi_count(m)) / f.predict(last.lmis as f64);
             if predicted > remaining {
@@ -157,7 +160,7 @@ pub fn time_iterations(
         ));
         let mut options = LpvOptions::default();
         options.sdp.max_iter = iterations;
-        options.sdp.time_limit_s = Some(remaining.max(0.0));
+        options.sdp.time_limit_s = Some(remaining);
         let (vertices, solve, total_s) = solve_at(samples, n, weights, m, &options)?;
         let report = &solve.report;
         let complete = report.iterations >= iterations || report.status.is_solved();
