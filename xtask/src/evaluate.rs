@@ -11,6 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use sim::report;
 use sim::run::Setup;
 use sim::scenario::Scenario;
+use sim::study::StudyController;
 
 /// Arguments of `evaluate`.
 #[derive(clap::Args)]
@@ -50,11 +51,7 @@ fn scenario_designs(setup: &Setup) -> Vec<PathBuf> {
 /// Synthesises (and writes into `dir`) every design whose controller file is missing, of
 /// another format, unreadable, or written for another design hash or toolchain; returns the
 /// design files it synthesised.
-pub(crate) fn bring_up_to_date(
-    designs: &[PathBuf],
-    dir: &Path,
-    spinner: &ProgressBar,
-) -> anyhow::Result<Vec<PathBuf>> {
+fn bring_up_to_date(designs: &[PathBuf], dir: &Path, spinner: &ProgressBar) -> anyhow::Result<Vec<PathBuf>> {
     let mut synthesised = Vec::new();
     for path in designs {
         let design = Design::load(path)?;
@@ -69,6 +66,36 @@ pub(crate) fn bring_up_to_date(
         }
     }
     Ok(synthesised)
+}
+
+/// The controllers of `designs`, synthesised into `args.controllers` where stale and read
+/// from there, each marked (and, unless quiet or JSON, listed) when synthesised now.
+pub(crate) fn current_controllers(designs: &[PathBuf], args: &Args) -> anyhow::Result<Vec<StudyController>> {
+    let spinner = crate::step_spinner(args.quiet);
+    spinner.set_message("checking the controller files");
+    let synthesised = bring_up_to_date(designs, &args.controllers, &spinner);
+    spinner.finish_and_clear();
+    let synthesised = synthesised.with_context(|| {
+        format!(
+            "bringing the controllers in {} up to date",
+            args.controllers.display()
+        )
+    })?;
+    let mut controllers = sim::study::load_controllers(designs, &args.controllers, &crate::toolchain())
+        .with_context(|| format!("reading the controllers in {}", args.controllers.display()))?;
+    for c in &mut controllers {
+        c.synthesised = synthesised.contains(&c.design_path);
+    }
+    if !args.quiet && !args.json {
+        for c in controllers.iter().filter(|c| c.synthesised) {
+            println!(
+                "synthesised  {} -> {}",
+                c.design_path.display(),
+                c.controller_path.display()
+            );
+        }
+    }
+    Ok(controllers)
 }
 
 /// The Monte Carlo progress bar over `total` runs: hidden for none, with `--quiet` or when
@@ -102,31 +129,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
-    let spinner = crate::step_spinner(args.quiet);
-    spinner.set_message("checking the controller files");
-    let synthesised = bring_up_to_date(&scenario_designs(&setup), &args.controllers, &spinner);
-    spinner.finish_and_clear();
-    let synthesised = synthesised.with_context(|| {
-        format!(
-            "bringing the controllers in {} up to date",
-            args.controllers.display()
-        )
-    })?;
-    let mut controllers = sim::study::controllers(&setup, &args.controllers, &crate::toolchain())
-        .with_context(|| format!("reading the controllers in {}", args.controllers.display()))?;
-    for c in &mut controllers {
-        c.synthesised = synthesised.contains(&c.design_path);
-    }
+    let controllers = current_controllers(&scenario_designs(&setup), args)?;
     let chatty = !args.quiet && !args.json;
-    if chatty {
-        for c in controllers.iter().filter(|c| c.synthesised) {
-            println!(
-                "synthesised  {} -> {}",
-                c.design_path.display(),
-                c.controller_path.display()
-            );
-        }
-    }
     let bar = monte_carlo_bar((args.monte_carlo * controllers.len()) as u64, args.quiet)?;
     let tick = || bar.inc(1);
     let study = sim::study::run(setup, controllers, args.monte_carlo, &tick).context("running the study")?;

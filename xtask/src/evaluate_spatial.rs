@@ -1,11 +1,11 @@
 //! `cargo xtask evaluate --scenario designs/spatial_scenario.ron [--json] [--monte-carlo N]
-//! [--quiet]`: the spatial study over the scenario's designs, with the LPV/H∞ cost measured.
+//! [--quiet]`: the spatial study over the scenario's designs.
 
 use anyhow::Context;
 use sim::spatial::report;
 use sim::spatial::{SpatialScenario, SpatialSetup};
 
-use crate::evaluate::{Args, bring_up_to_date, monte_carlo_bar};
+use crate::evaluate::{Args, current_controllers, monte_carlo_bar};
 
 /// Synthesises what is stale, simulates, prints the tables and writes the report.
 pub fn run(args: &Args) -> anyhow::Result<()> {
@@ -19,31 +19,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .iter()
         .map(|d| setup.scenario.resolve(d))
         .collect();
-    let spinner = crate::step_spinner(args.quiet);
-    spinner.set_message("checking the controller files");
-    let synthesised = bring_up_to_date(&designs, &args.controllers, &spinner);
-    spinner.finish_and_clear();
-    let synthesised = synthesised.with_context(|| {
-        format!(
-            "bringing the controllers in {} up to date",
-            args.controllers.display()
-        )
-    })?;
-    let mut controllers = sim::spatial::study::controllers(&setup, &args.controllers, &crate::toolchain())
-        .with_context(|| format!("reading the controllers in {}", args.controllers.display()))?;
-    for c in &mut controllers {
-        c.synthesised = synthesised.contains(&c.design_path);
-    }
+    let controllers = current_controllers(&designs, args)?;
     let chatty = !args.quiet && !args.json;
-    if chatty {
-        for c in controllers.iter().filter(|c| c.synthesised) {
-            println!(
-                "synthesised  {} -> {}",
-                c.design_path.display(),
-                c.controller_path.display()
-            );
-        }
-    }
     let bar = monte_carlo_bar((args.monte_carlo * controllers.len()) as u64, args.quiet)?;
     let tick = || bar.inc(1);
     let study = sim::spatial::study::run(setup, controllers, args.monte_carlo, &tick)
@@ -58,7 +35,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "monte_carlo": args.monte_carlo,
             "hinf_tracks_better": study.hinf_tracks_better().map(|(b, _, _)| b),
             "hinf_error_ratio": study.hinf_over_mbpd().map(|(e, _)| e),
-            "claim_holds": study.hinf_over_mbpd().map(|(e, _)| e < report::CLAIM_ERROR_RATIO),
+            "hinf_error_below_a_tenth": study.hinf_over_mbpd().map(|(e, _)| e < report::CLAIM_ERROR_RATIO),
             "ranking": study.ranking(),
             "controllers": study.outcomes.iter().map(|o| o.summary()).collect::<Vec<_>>(),
         });

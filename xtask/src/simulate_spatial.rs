@@ -90,7 +90,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "error        RMS {:.4e} rad, max {:.4e} rad (worst joint {})",
             m.rms_error_rad,
             m.max_error_rad,
-            worst(&m.max_error_per_joint_rad)
+            sim::metrics::worst_joint(&m.max_error_per_joint_rad).0 + 1
         );
         println!(
             "torque       RMS {:.4} N m, peak {:.4} N m, roughness {:.3e} N m/sample",
@@ -107,13 +107,4 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("written      {}", args.csv.display());
     }
     Ok(())
-}
-
-/// The 1-based index of the largest value.
-fn worst(values: &[f64]) -> usize {
-    values
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1))
-        .map_or(1, |(k, _)| k + 1)
 }

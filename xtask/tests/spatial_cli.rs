@@ -102,7 +102,7 @@ fn the_spatial_study_holds_the_claim_with_the_planar_json_keys() {
     }
     let rms = |k: usize| controllers[k]["rms_error_rad"].as_f64().unwrap();
     assert!(rms(1) < 0.1 * rms(0), "MB-PD/H∞ {} vs MB-PD {}", rms(1), rms(0));
-    assert_eq!(v["claim_holds"], Value::Bool(true));
+    assert_eq!(v["hinf_error_below_a_tenth"], Value::Bool(true));
 }
 
 #[test]
@@ -158,6 +158,33 @@ fn simulate_with_a_spatial_scenario_writes_the_contract_csv() {
         (last[8] - 0.1).abs() < 1e-12 && (last[9] + 0.1).abs() < 1e-12,
         "q_ref at T is q_fin"
     );
+
+    // The ideal plant (the law's model, no noise): the H∞ term rejects the sampling error of the
+    // held torque, which a wrong order of [e; ė] at its input would not (MB-PD alone: 2.5e-4 rad
+    // RMS on this 20 s run).
+    let ideal = xtask(
+        tmp.path(),
+        &[
+            "simulate",
+            controller,
+            "--scenario",
+            "spatial_scenario.ron",
+            "--ideal",
+            "--duration",
+            "20",
+            "--csv",
+            "ideal.csv",
+            "--json",
+        ],
+    );
+    assert!(
+        ideal.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ideal.stderr)
+    );
+    let v: Value = serde_json::from_slice(&ideal.stdout).unwrap();
+    let rms = v["rms_error_rad"].as_f64().unwrap();
+    assert!(rms < 1e-5, "ideal MB-PD/H∞ RMS error {rms}");
 
     let bad = xtask(
         tmp.path(),

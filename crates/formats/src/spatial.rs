@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::FormatError;
 use crate::ron_text::{locate_field, parse_ron};
+use crate::specs::{default_bandwidth_ratio, default_model_coriolis, default_zeta};
 use crate::weights::HinfWeights;
 
 /// MB-PD for a spatial robot with N joints (payload of the `SpatialMbPd` plant variant): the
@@ -33,18 +34,6 @@ pub struct SpatialMbPdSpec {
     /// MB-PD/H∞ (Section IV.2).
     #[serde(default = "default_model_coriolis")]
     pub model_coriolis: bool,
-}
-
-fn default_bandwidth_ratio() -> f64 {
-    2.0
-}
-
-fn default_zeta() -> f64 {
-    1.0
-}
-
-fn default_model_coriolis() -> bool {
-    true
 }
 
 /// MB-PD/H∞ for a spatial robot (payload of the `SpatialMbPdHinf` plant variant): the law (12)

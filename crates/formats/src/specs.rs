@@ -46,15 +46,15 @@ pub struct MbPdSpec {
     pub space: ControlSpace,
 }
 
-fn default_bandwidth_ratio() -> f64 {
+pub(crate) fn default_bandwidth_ratio() -> f64 {
     2.0
 }
 
-fn default_zeta() -> f64 {
+pub(crate) fn default_zeta() -> f64 {
     1.0
 }
 
-fn default_model_coriolis() -> bool {
+pub(crate) fn default_model_coriolis() -> bool {
     true
 }
 

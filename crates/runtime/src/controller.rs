@@ -167,23 +167,34 @@ impl DiscreteController {
     /// One sample of the planar controller (N = 2): returns `u∞[k] = C x[k] + D y[k]` and
     /// advances to `x[k+1]`.
     pub fn step(&mut self, y: &Vector4<f64>) -> Vector2<f64> {
-        let u = self.step_slice(y.as_slice());
-        Vector2::new(u[0], u[1])
+        let n = self.order();
+        self.advance(y.as_slice());
+        Vector2::new(self.next_output[n], self.next_output[n + 1])
     }
 
     /// One sample for N joints: `y = [e; ė]` (2N values) in, `u∞[k]` (N values) out, and the
-    /// state advanced to `x[k+1]`. Nothing allocates.
-    ///
-    /// # Panics
-    /// If `y` does not have 2N values (callers check the lengths of their inputs first).
-    pub fn step_slice(&mut self, y: &[f64]) -> &[f64] {
+    /// state advanced to `x[k+1]`. A `y` of another length is an error and leaves the state.
+    /// Nothing allocates.
+    pub fn step_slice(&mut self, y: &[f64]) -> Result<&[f64], ffsms::ModelError> {
+        if y.len() != 2 * self.joints {
+            return Err(ffsms::ModelError::WrongLength {
+                what: "the H∞ controller's input y = [e; ė]",
+                expected: 2 * self.joints,
+                got: y.len(),
+            });
+        }
+        self.advance(y);
+        Ok(&self.next_output.as_slice()[self.order()..])
+    }
+
+    /// `[x; y] → [x⁺; u]` for a `y` of length 2N.
+    fn advance(&mut self, y: &[f64]) {
         let n = self.order();
         self.state_input.rows_mut(n, 2 * self.joints).copy_from_slice(y);
         self.next_output.gemv(1.0, &self.abcd, &self.state_input, 0.0);
         self.state_input
             .rows_mut(0, n)
             .copy_from(&self.next_output.rows(0, n));
-        &self.next_output.as_slice()[n..]
     }
 
     /// Sets the state to zero.

@@ -7,7 +7,7 @@
 //! h_cm, q and q̇ (the momentum balance), which is what the law's c_h is computed from.
 
 use ffsms::ModelError;
-use ffsms::nalgebra::{DVector, UnitQuaternion, Vector3};
+use ffsms::nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 use ffsms::spatial::{Robot, SpatialReducedModel};
 
 use crate::nominal::check_diagonal;
@@ -48,6 +48,8 @@ pub struct SpatialMbPdLaw {
     model: SpatialReducedModel,
     u: DVector<f64>,
     tau: DVector<f64>,
+    /// Ĥ* at the last sample, for the H∞ term of (12).
+    h: DMatrix<f64>,
 }
 
 impl SpatialMbPdLaw {
@@ -69,6 +71,7 @@ impl SpatialMbPdLaw {
             model,
             u: DVector::zeros(n),
             tau: DVector::zeros(n),
+            h: DMatrix::zeros(n, n),
         })
     }
 
@@ -91,37 +94,25 @@ impl SpatialMbPdLaw {
         measurement: &SpatialMeasurement<'_>,
         reference: &SpatialReference<'_>,
     ) -> Result<&[f64], ModelError> {
-        self.torque(measurement, reference, None)
+        check_lengths(self.dof(), measurement, reference)?;
+        self.torque(measurement, reference)?;
+        Ok(self.tau.as_slice())
     }
 
-    /// τ = Ĥ*(u − u∞) + ĉ_h + ĝ_h, with u∞ = 0 when absent.
+    /// τ = Ĥ* u + ĉ_h + ĝ_h into `self.tau` (lengths checked by the caller), keeping Ĥ* in
+    /// `self.h`; non-finite torques are an error.
     fn torque(
         &mut self,
         measurement: &SpatialMeasurement<'_>,
         reference: &SpatialReference<'_>,
-        u_inf: Option<&[f64]>,
-    ) -> Result<&[f64], ModelError> {
-        let n = self.dof();
-        for (what, values) in [
-            ("q_d", reference.q),
-            ("q̇_d", reference.qd),
-            ("q̈_d", reference.qdd),
-        ] {
-            if values.len() != n {
-                return Err(ModelError::WrongLength {
-                    what,
-                    expected: n,
-                    got: values.len(),
-                });
-            }
-        }
+    ) -> Result<(), ModelError> {
         let terms = self
             .model
             .terms(&measurement.attitude, &self.h_cm, measurement.q, measurement.qd)?;
-        for k in 0..n {
+        for k in 0..self.u.len() {
             let e = reference.q[k] - measurement.q[k];
             let e_dot = reference.qd[k] - measurement.qd[k];
-            self.u[k] = reference.qdd[k] + self.kd[k] * e_dot + self.kp[k] * e - u_inf.map_or(0.0, |u| u[k]);
+            self.u[k] = reference.qdd[k] + self.kd[k] * e_dot + self.kp[k] * e;
         }
         if self.model_coriolis {
             self.tau.copy_from(&terms.c_h);
@@ -130,11 +121,16 @@ impl SpatialMbPdLaw {
             self.tau.copy_from(&terms.g_h);
         }
         self.tau.gemv(1.0, &terms.h, &self.u, 1.0);
-        if self.tau.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::NonFinite { what: "the torques" });
-        }
-        Ok(self.tau.as_slice())
+        self.h.copy_from(&terms.h);
+        finite_torques(&self.tau)
     }
+}
+
+fn finite_torques(tau: &DVector<f64>) -> Result<(), ModelError> {
+    if tau.iter().any(|v| !v.is_finite()) {
+        return Err(ModelError::NonFinite { what: "the torques" });
+    }
+    Ok(())
 }
 
 /// MB-PD/H∞ for N joints: τ = Ĥ* u + ĉ_h + ĝ_h − Ĥ* u∞ (12), with u from (5) and u∞ = K(y) the
@@ -146,6 +142,7 @@ pub struct SpatialMbPdHinfLaw {
     mbpd: SpatialMbPdLaw,
     controller: DiscreteController,
     measured_error: Vec<f64>,
+    u_inf: DVector<f64>,
 }
 
 impl SpatialMbPdHinfLaw {
@@ -162,6 +159,7 @@ impl SpatialMbPdHinfLaw {
             controller: DiscreteController::with_joints(controller, n, dt, method)?,
             mbpd,
             measured_error: vec![0.0; 2 * n],
+            u_inf: DVector::zeros(n),
         })
     }
 
@@ -176,32 +174,15 @@ impl SpatialMbPdHinfLaw {
     }
 
     /// The joint torques τ (N m) for this sample, advancing the H∞ controller's state. Wrong
-    /// lengths and non-finite inputs are errors, not panics, and leave the controller's state
-    /// as it was.
+    /// lengths, non-finite inputs and a model that cannot be evaluated are errors, not panics,
+    /// and leave the controller's state as it was (the model part is evaluated first).
     pub fn step(
         &mut self,
         measurement: &SpatialMeasurement<'_>,
         reference: &SpatialReference<'_>,
     ) -> Result<&[f64], ModelError> {
         let n = self.dof();
-        for (what, values) in [
-            ("q", measurement.q),
-            ("q̇", measurement.qd),
-            ("q_d", reference.q),
-            ("q̇_d", reference.qd),
-            ("q̈_d", reference.qdd),
-        ] {
-            if values.len() != n {
-                return Err(ModelError::WrongLength {
-                    what,
-                    expected: n,
-                    got: values.len(),
-                });
-            }
-        }
-        if reference.qdd.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::NonFinite { what: "q̈_d" });
-        }
+        check_lengths(n, measurement, reference)?;
         for k in 0..n {
             self.measured_error[k] = reference.q[k] - measurement.q[k];
             self.measured_error[n + k] = reference.qd[k] - measurement.qd[k];
@@ -211,12 +192,41 @@ impl SpatialMbPdHinfLaw {
                 what: "the measured error",
             });
         }
-        let u_inf = self.controller.step_slice(&self.measured_error);
-        self.mbpd.torque(measurement, reference, Some(u_inf))
+        self.mbpd.torque(measurement, reference)?;
+        let u_inf = self.controller.step_slice(&self.measured_error)?;
+        self.u_inf.copy_from_slice(u_inf);
+        self.mbpd.tau.gemv(-1.0, &self.mbpd.h, &self.u_inf, 1.0);
+        finite_torques(&self.mbpd.tau)?;
+        Ok(self.mbpd.tau.as_slice())
     }
 
     /// Sets the H∞ controller's state to zero.
     pub fn reset(&mut self) {
         self.controller.reset();
     }
+}
+
+/// Every signal of a sample has one value per joint, or [`ModelError::WrongLength`] names the
+/// first that has not.
+fn check_lengths(
+    n: usize,
+    measurement: &SpatialMeasurement<'_>,
+    reference: &SpatialReference<'_>,
+) -> Result<(), ModelError> {
+    for (what, values) in [
+        ("q", measurement.q),
+        ("q̇", measurement.qd),
+        ("q_d", reference.q),
+        ("q̇_d", reference.qd),
+        ("q̈_d", reference.qdd),
+    ] {
+        if values.len() != n {
+            return Err(ModelError::WrongLength {
+                what,
+                expected: n,
+                got: values.len(),
+            });
+        }
+    }
+    Ok(())
 }

@@ -76,7 +76,7 @@ fn on_the_nominal_model_the_error_obeys_14_with_the_hinf_term() {
             .map(|i| q_ref[i] - q[i])
             .chain((0..N).map(|i| qd_ref[i] - qd[i]))
             .collect();
-        let u_inf = reference_k.step_slice(&y).to_vec();
+        let u_inf = reference_k.step_slice(&y).unwrap().to_vec();
         let mut qdd = [0.0; N];
         plant
             .joint_accelerations(&attitude, &H_CM, &q, &qd, &tau, &mut qdd)
@@ -164,6 +164,11 @@ fn wrong_inputs_are_errors_and_leave_the_controller_state_alone() {
         ..good
     };
     assert!(law.step(&m, &nan).is_err());
+    let turned = SpatialMeasurement {
+        attitude: UnitQuaternion::new_unchecked(ffsms::nalgebra::Quaternion::new(f64::NAN, 0.0, 0.0, 0.0)),
+        ..m
+    };
+    assert!(law.step(&turned, &good).is_err(), "a non-finite attitude");
     let after: Vec<f64> = law.controller().state().iter().copied().collect();
     assert_eq!(state, after);
     // A controller of the wrong shape is refused with the shapes.

@@ -138,7 +138,10 @@ pub enum SimError {
         message: String,
     },
     /// The closed loop diverged (a non-finite state).
-    #[error("{name}: the closed loop diverged at t = {t} s")]
+    #[error(
+        "{name}: the closed loop diverged at t = {t} s (the state left the model's domain: a faster \
+         trajectory than the gains can follow, or a plant far from the law's model)"
+    )]
     Diverged {
         /// The controller's name.
         name: String,

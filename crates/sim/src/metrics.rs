@@ -66,6 +66,24 @@ pub fn quantile(values: &[f64], p: f64) -> f64 {
     sorted[lo] + (pos - lo as f64) * (sorted[hi] - sorted[lo])
 }
 
+/// The worst joint of per-joint values, `(index from 0, value)`: the largest, the first of
+/// equals, a NaN anywhere the worst; `(0, NaN)` for no joints, so that a requirement checked on
+/// it fails (a run without values has not shown that it meets a limit).
+pub fn worst_joint(per_joint: &[f64]) -> (usize, f64) {
+    per_joint
+        .iter()
+        .copied()
+        .enumerate()
+        .reduce(|best, next| {
+            if next.1 > best.1 || next.1.is_nan() && !best.1.is_nan() {
+                next
+            } else {
+                best
+            }
+        })
+        .unwrap_or((0, f64::NAN))
+}
+
 /// Combines per-joint RMS values into the RMS over the joints.
 fn joint_rms(per_joint: &[f64]) -> f64 {
     if per_joint.is_empty() {

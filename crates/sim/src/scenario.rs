@@ -159,6 +159,73 @@ pub struct ScenarioFile {
     pub criterion_weights: CriterionWeights,
 }
 
+/// Checks the ranking settings of a scenario (planar or spatial) at `path`: each requirement
+/// positive and finite, each criterion weight non-negative and finite, and one positive.
+pub(crate) fn check_ranking(
+    path: &Path,
+    requirements: &Requirements,
+    weights: &CriterionWeights,
+) -> Result<(), SimError> {
+    let invalid = |field: &str, value: f64, reason: &'static str| SimError::Invalid {
+        path: path.to_path_buf(),
+        field: field.into(),
+        value,
+        reason,
+    };
+    for (field, limit) in [
+        (
+            "requirements.max_joint_error_rad",
+            requirements.max_joint_error_rad,
+        ),
+        ("requirements.peak_torque_nm", requirements.peak_torque_nm),
+    ] {
+        if let Some(v) = limit
+            && !(v.is_finite() && v > 0.0)
+        {
+            return Err(invalid(
+                field,
+                v,
+                "must be positive and finite (leave it out for no limit)",
+            ));
+        }
+    }
+    for (field, value) in [
+        ("criterion_weights.design_complexity", weights.design_complexity),
+        ("criterion_weights.trajectory_error", weights.trajectory_error),
+        ("criterion_weights.required_torque", weights.required_torque),
+        (
+            "criterion_weights.computational_effort",
+            weights.computational_effort,
+        ),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(invalid(field, value, "must be non-negative and finite"));
+        }
+    }
+    if weights.as_array().iter().sum::<f64>() <= 0.0 {
+        return Err(invalid(
+            "criterion_weights",
+            0.0,
+            "at least one weight must be positive for the score to mean anything",
+        ));
+    }
+    Ok(())
+}
+
+/// Reads and parses a RON file (a scenario), a parse error giving its line and column.
+pub(crate) fn read_ron<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, SimError> {
+    let text = std::fs::read_to_string(path).map_err(io(path))?;
+    ron::Options::default()
+        .with_default_extension(formats::ron_text::ron_extensions())
+        .from_str(&text)
+        .map_err(|e| SimError::Parse {
+            path: path.to_path_buf(),
+            line: e.span.start.line,
+            col: e.span.start.col,
+            message: e.code.to_string(),
+        })
+}
+
 /// A loaded scenario with where it came from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -171,19 +238,9 @@ pub struct Scenario {
 impl Scenario {
     /// Reads and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, SimError> {
-        let text = std::fs::read_to_string(path).map_err(io(path))?;
-        let file: ScenarioFile = ron::Options::default()
-            .with_default_extension(formats::ron_text::ron_extensions())
-            .from_str(&text)
-            .map_err(|e| SimError::Parse {
-                path: path.to_path_buf(),
-                line: e.span.start.line,
-                col: e.span.start.col,
-                message: e.code.to_string(),
-            })?;
         let scenario = Self {
             path: path.to_path_buf(),
-            file,
+            file: read_ron(path)?,
         };
         scenario.validate()?;
         Ok(scenario)
@@ -233,44 +290,7 @@ impl Scenario {
                 return Err(invalid(field, v, "must be finite"));
             }
         }
-        for (field, limit) in [
-            (
-                "requirements.max_joint_error_rad",
-                f.requirements.max_joint_error_rad,
-            ),
-            ("requirements.peak_torque_nm", f.requirements.peak_torque_nm),
-        ] {
-            if let Some(v) = limit
-                && !(v.is_finite() && v > 0.0)
-            {
-                return Err(invalid(
-                    field,
-                    v,
-                    "must be positive and finite (leave it out for no limit)",
-                ));
-            }
-        }
-        let weights = f.criterion_weights;
-        for (field, value) in [
-            ("criterion_weights.design_complexity", weights.design_complexity),
-            ("criterion_weights.trajectory_error", weights.trajectory_error),
-            ("criterion_weights.required_torque", weights.required_torque),
-            (
-                "criterion_weights.computational_effort",
-                weights.computational_effort,
-            ),
-        ] {
-            if !(value.is_finite() && value >= 0.0) {
-                return Err(invalid(field, value, "must be non-negative and finite"));
-            }
-        }
-        if weights.as_array().iter().sum::<f64>() <= 0.0 {
-            return Err(invalid(
-                "criterion_weights",
-                0.0,
-                "at least one weight must be positive for the score to mean anything",
-            ));
-        }
+        check_ranking(&self.path, &f.requirements, &f.criterion_weights)?;
         if let AngularMomentum::Value(h) = f.h_cm
             && !h.is_finite()
         {

@@ -46,14 +46,28 @@ pub fn controllers(
     controllers_dir: &Path,
     toolchain: &Toolchain,
 ) -> Result<Vec<StudyController>, SimError> {
-    setup
+    let designs: Vec<PathBuf> = setup
         .scenario
         .file
         .designs
         .iter()
-        .map(|reference| {
-            let design_path = setup.scenario.resolve(reference);
-            let design = Design::load(&design_path)?;
+        .map(|reference| setup.scenario.resolve(reference))
+        .collect();
+    load_controllers(&designs, controllers_dir, toolchain)
+}
+
+/// The controllers of the design files `designs`, read from `controllers_dir`, each up to
+/// date with its design for `toolchain` or [`SimError::StaleController`]; a controller's name
+/// is its design file's stem. Shared by the planar and the spatial study.
+pub fn load_controllers(
+    designs: &[PathBuf],
+    controllers_dir: &Path,
+    toolchain: &Toolchain,
+) -> Result<Vec<StudyController>, SimError> {
+    designs
+        .iter()
+        .map(|design_path| {
+            let design = Design::load(design_path)?;
             let (controller_path, found) = current_controller(&design, controllers_dir, toolchain)?;
             let file = found.map_err(|stale| SimError::StaleController {
                 design: design_path.clone(),
@@ -66,7 +80,7 @@ pub fn controllers(
             Ok(StudyController {
                 name,
                 complexity: Complexity::of(&design, &file),
-                design_path,
+                design_path: design_path.clone(),
                 design,
                 controller_path,
                 synthesised: false,
@@ -74,6 +88,37 @@ pub fn controllers(
             })
         })
         .collect()
+}
+
+/// Monte Carlo over `draws` draws of each of `controllers` controllers, in parallel:
+/// `run(c, draw)` gives controller c's metrics on one draw; `progress` is called after each.
+pub(crate) fn monte_carlo(
+    controllers: usize,
+    draws: usize,
+    run: &(dyn Fn(usize, u64) -> Result<Metrics, SimError> + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<MonteCarloStats>, SimError> {
+    let jobs: Vec<(usize, u64)> = (0..controllers)
+        .flat_map(|c| (0..draws as u64).map(move |d| (c, d)))
+        .collect();
+    let results: Vec<(usize, Metrics)> = jobs
+        .par_iter()
+        .map(|&(c, draw)| {
+            let m = run(c, draw)?;
+            progress();
+            Ok((c, m))
+        })
+        .collect::<Result<_, SimError>>()?;
+    Ok((0..controllers)
+        .map(|c| {
+            let metrics: Vec<Metrics> = results
+                .iter()
+                .filter(|(i, _)| *i == c)
+                .map(|(_, m)| m.clone())
+                .collect();
+            MonteCarloStats::of(&metrics)
+        })
+        .collect())
 }
 
 /// The outcome for one controller.
@@ -175,29 +220,17 @@ pub fn run(
         });
     }
     if draws > 0 {
-        let jobs: Vec<(usize, u64)> = (0..outcomes.len())
-            .flat_map(|c| (0..draws as u64).map(move |d| (c, d)))
-            .collect();
-        let results: Vec<(usize, Metrics)> = jobs
-            .par_iter()
-            .map(|&(c, draw)| {
-                let ctl = &outcomes[c].controller;
-                let options = RunOptions {
-                    draw,
-                    ..RunOptions::default()
-                };
-                let m = Metrics::of(&setup.run(&ctl.name, &ctl.file, &options)?);
-                progress();
-                Ok((c, m))
-            })
-            .collect::<Result<_, SimError>>()?;
-        for (c, outcome) in outcomes.iter_mut().enumerate() {
-            let metrics: Vec<Metrics> = results
-                .iter()
-                .filter(|(i, _)| *i == c)
-                .map(|(_, m)| m.clone())
-                .collect();
-            outcome.monte_carlo = Some(MonteCarloStats::of(&metrics));
+        let run = |c: usize, draw: u64| {
+            let ctl: &StudyController = &outcomes[c].controller;
+            let options = RunOptions {
+                draw,
+                ..RunOptions::default()
+            };
+            Ok(Metrics::of(&setup.run(&ctl.name, &ctl.file, &options)?))
+        };
+        let stats = monte_carlo(outcomes.len(), draws, &run, progress)?;
+        for (outcome, stats) in outcomes.iter_mut().zip(stats) {
+            outcome.monte_carlo = Some(stats);
         }
     }
     Ok(Study { setup, outcomes })

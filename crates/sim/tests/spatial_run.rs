@@ -180,10 +180,43 @@ fn the_perturbation_stays_within_the_spread() {
     assert_eq!(same_appendages, setup.appendages);
     let (a, appendages) = vary(0.2, 1, false);
     assert!(appendages.panel.is_none() && appendages.slosh.is_some());
-    for (true_joint, nominal) in a.joints.iter().zip(&setup.robot.joints) {
-        let ratio = true_joint.inertia.mass / nominal.inertia.mass;
-        assert!((0.8..=1.2).contains(&ratio), "{ratio}");
+    let within = |value: f64, nominal: f64| {
+        let ratio = value / nominal;
+        assert!((0.8..=1.2).contains(&ratio), "{value} / {nominal} = {ratio}");
+        ratio
+    };
+    let mut ratios = Vec::new();
+    let bodies = std::iter::once((&a.base, &setup.robot.base)).chain(
+        a.joints
+            .iter()
+            .zip(&setup.robot.joints)
+            .map(|(t, n)| (&t.inertia, &n.inertia)),
+    );
+    for (body, nominal) in bodies {
+        ratios.push(within(body.mass, nominal.mass));
+        // The inertia tensor is scaled as a whole: every entry by one factor.
+        let factor = within(body.inertia[0][0], nominal.inertia[0][0]);
+        for (row, nominal_row) in body.inertia.iter().zip(&nominal.inertia) {
+            for (v, n) in row.iter().zip(nominal_row) {
+                assert!(
+                    (v - factor * n).abs() <= 1e-12 * n.abs().max(1e-12),
+                    "{v} vs {factor} × {n}"
+                );
+            }
+        }
+        ratios.push(factor);
+        if let Some(k) = (0..3).find(|&k| nominal.com[k] != 0.0) {
+            ratios.push(within(body.com[k], nominal.com[k]));
+        }
     }
+    let (slosh, nominal_slosh) = (appendages.slosh.unwrap(), setup.appendages.slosh.unwrap());
+    ratios.push(within(slosh.mass, nominal_slosh.mass));
+    ratios.push(within(slosh.stiffness, nominal_slosh.stiffness));
+    // Independent factors: they spread over the interval rather than repeat one value.
+    let (lo, hi) = ratios
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), r| (l.min(*r), h.max(*r)));
+    assert!(hi - lo > 0.2, "{ratios:?}");
     let (b, _) = vary(0.2, 2, false);
     assert_ne!(a, b, "another seed, another plant");
 }

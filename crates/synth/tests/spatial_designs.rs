@@ -125,7 +125,10 @@ fn bad_spatial_designs_say_what_is_wrong() {
         t.replace("w_u: Repeat(size: 7", "w_u: Repeat(size: 2")
     });
     let e = error_of(&wrong_size);
-    assert!(e.contains("W_u") && e.contains('7') && e.contains('2'), "{e}");
+    assert!(
+        e.contains("W_u") && e.contains("2 diagonal entries, but the arm with 7 joints needs 7"),
+        "{e}"
+    );
 
     let no_modes = copy_design(dir.path(), "spatial_mbpd.ron", &|t| {
         t.replace("spart_7dof_appendages.ron", "none.ron")

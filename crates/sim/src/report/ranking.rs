@@ -16,7 +16,7 @@
 use serde::Serialize;
 
 use crate::complexity::Complexity;
-use crate::metrics::Metrics;
+use crate::metrics::{Metrics, worst_joint};
 use crate::scenario::{CriterionWeights, Requirements};
 use crate::study::Study;
 
@@ -104,14 +104,7 @@ pub fn check(requirements: &Requirements, metrics: &Metrics) -> Vec<Failure> {
         .into_iter()
         .filter_map(|(requirement, limit, per_joint)| {
             let limit = limit?;
-            // The worst joint (the first of equals); a NaN anywhere is the worst.
-            let (joint, measured) = per_joint.iter().copied().enumerate().reduce(|best, next| {
-                if next.1 > best.1 || next.1.is_nan() && !best.1.is_nan() {
-                    next
-                } else {
-                    best
-                }
-            })?;
+            let (joint, measured) = worst_joint(per_joint);
             // NaN fails: a run without a finite value has not shown that it meets the limit.
             let meets = measured.partial_cmp(&limit).is_some_and(|o| o.is_le());
             (!meets).then_some(Failure {

@@ -78,7 +78,7 @@ impl SpatialLaw {
         }
     }
 
-    /// The law's kind, as controller files name it.
+    /// The law's kind, as controller files name it ([`ControllerKind::kind_name`]).
     pub fn kind(&self) -> &'static str {
         match self {
             Self::MbPd(_) => "spatial_mbpd",

@@ -12,6 +12,7 @@ use super::plot;
 use super::study::{SpatialOutcome, SpatialStudy};
 use crate::SimError;
 use crate::error::io;
+use crate::metrics::worst_joint;
 use crate::monte_carlo::Spread;
 
 /// The requirement of the paper's claim on the spatial arm: MB-PD/H∞'s RMS error below this
@@ -73,12 +74,7 @@ pub fn criteria_table(study: &SpatialStudy) -> String {
     );
     for o in &study.outcomes {
         let m = &o.metrics;
-        let worst = m
-            .max_error_per_joint_rad
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .map_or(0, |(k, _)| k + 1);
+        let worst = worst_joint(&m.max_error_per_joint_rad).0 + 1;
         let _ = writeln!(
             s,
             "| {} | {:.4e} | {:.4e}, {worst} | {:.4} | {:.4} | {:.3e} | {:.2}, {:.2} | {} | {} |",
@@ -152,19 +148,19 @@ pub fn monte_carlo_table(study: &SpatialStudy) -> Option<String> {
     any.then_some(s)
 }
 
-/// The claim in one sentence: MB-PD/H∞'s RMS error and torque as multiples of MB-PD's, and
+/// The claim in a few sentences: MB-PD/H∞'s RMS error and torque as multiples of MB-PD's;
 /// whether the error is below [`CLAIM_ERROR_RATIO`] of MB-PD's (on the scenario's run and, with
-/// Monte Carlo, at the 95th percentile of MB-PD/H∞ against the 5th of MB-PD).
+/// Monte Carlo, at the 95th percentile of MB-PD/H∞ against the 5th of MB-PD); and whether the
+/// torques are "at the same level" as the paper has them (within
+/// [`crate::report::SIMILAR_TORQUE`], the planar study's rule).
 pub fn claim(study: &SpatialStudy) -> Option<String> {
     let (error, torque) = study.hinf_over_mbpd()?;
     let verdict = if error < CLAIM_ERROR_RATIO {
-        "below a tenth of MB-PD's: the claim holds on this run"
+        "below a tenth of MB-PD's"
     } else {
-        "not below a tenth of MB-PD's: the claim does not hold on this run"
+        "not below a tenth of MB-PD's"
     };
-    let mut s = format!(
-        "MB-PD/H∞'s RMS joint error is {error:.3e} × MB-PD's, at {torque:.3} × its RMS torque: {verdict}."
-    );
+    let mut s = format!("MB-PD/H∞'s RMS joint error is {error:.3e} × MB-PD's: {verdict}.");
     let find = |kind: &str| study.outcomes.iter().find(|o| o.record.kind == kind);
     if let (Some(pd), Some(hinf)) = (find("spatial_mbpd"), find("spatial_mbpd_hinf"))
         && let (Some(a), Some(b)) = (&pd.monte_carlo, &hinf.monte_carlo)
@@ -182,6 +178,17 @@ pub fn claim(study: &SpatialStudy) -> Option<String> {
             }
         );
     }
+    let similar = (torque - 1.0).abs() <= crate::report::SIMILAR_TORQUE;
+    let _ = write!(
+        s,
+        " Its RMS torque is {torque:.3} × MB-PD's: {}.",
+        if similar {
+            "at the same level, as the paper finds on the planar arm"
+        } else {
+            "not at the same level (the planar study counts ±25 % as similar): on the spatial arm the \
+             accuracy costs torque"
+        }
+    );
     Some(s)
 }
 

@@ -107,22 +107,33 @@ impl SpatialSetup {
         self.check_joints("command line", "--q-fin", &q_fin)?;
         let duration = options.duration_s.unwrap_or(f.duration_s);
         let h_cm = Vector3::from(options.h_cm.unwrap_or(f.h_cm));
-        let origin = if options.duration_s.is_some() {
-            "command line".to_string()
-        } else {
-            self.scenario.path.display().to_string()
+        let origin = |overridden: bool| {
+            if overridden {
+                "command line".to_string()
+            } else {
+                self.scenario.path.display().to_string()
+            }
         };
-        if !(duration.is_finite() && duration > 0.0) || h_cm.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::Setting {
-                path: origin.clone().into(),
-                field: "duration / h_cm".into(),
-                message: format!(
-                    "the duration ({duration} s) must be positive and finite, and h_cm ({h_cm:?}) finite"
-                ),
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(SimError::Invalid {
+                path: origin(options.duration_s.is_some()).into(),
+                field: "duration".into(),
+                value: duration,
+                reason: "must be positive and finite (s)",
             });
         }
+        if let Some(value) = h_cm.iter().find(|v| !v.is_finite()) {
+            return Err(SimError::Invalid {
+                path: origin(options.h_cm.is_some()).into(),
+                field: "h_cm".into(),
+                value: *value,
+                reason: "every component must be finite (N m s)",
+            });
+        }
+        let origin = origin(options.duration_s.is_some());
         let period = 1.0 / f.control_rate_hz;
-        let samples = (duration / period).round();
+        // At least one control period, as the planar run.
+        let samples = (duration / period).round().max(1.0);
         let substeps = (period / f.integrator.max_step_s).ceil().max(1.0);
         if samples > MAX_SAMPLES as f64 {
             return Err(SimError::TooManySamples {
@@ -212,11 +223,6 @@ impl SpatialSetup {
             if let Some(noise) = noise.as_mut() {
                 attitude = noise.perturb(&mut q_meas, &mut qd_meas, &attitude);
             }
-            let recorded = k % record_every == 0 || k == samples;
-            if k == samples {
-                record.push_row(self.row(&mut plant, &x, t, &q_d, &held)?);
-                break;
-            }
             let measurement = SpatialMeasurement {
                 q: &q_meas,
                 qd: &qd_meas,
@@ -234,19 +240,27 @@ impl SpatialSetup {
             held.copy_from_slice(tau);
             let q = plant.joint_angles(&x)?;
             record.push_sample(q.iter().zip(&q_d).map(|(q, qd)| qd - q), &held, elapsed);
-            if recorded {
+            if k % record_every == 0 || k == samples {
                 record.push_row(self.row(&mut plant, &x, t, &q_d, &held)?);
+            }
+            // The sample at T is measured and recorded, not integrated beyond.
+            if k == samples {
+                break;
             }
             let h = period / substeps as f64;
             for s in 0..substeps {
-                plant.rk4_step(
-                    &mut rk,
-                    &mut |_, _, out: &mut [f64]| out.copy_from_slice(&held),
-                    &mut torque,
-                    t + s as f64 * h,
-                    &mut x,
-                    h,
-                )?;
+                // A model error here (a mass matrix no longer positive definite, a non-finite
+                // state) means the loop has diverged.
+                plant
+                    .rk4_step(
+                        &mut rk,
+                        &mut |_, _, out: &mut [f64]| out.copy_from_slice(&held),
+                        &mut torque,
+                        t + s as f64 * h,
+                        &mut x,
+                        h,
+                    )
+                    .map_err(|_| SimError::Diverged { name: name.into(), t })?;
             }
             if x.iter().any(|v| !v.is_finite()) {
                 return Err(SimError::Diverged { name: name.into(), t });

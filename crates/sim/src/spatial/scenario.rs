@@ -8,10 +8,10 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::SimError;
-use crate::error::io;
 use crate::law::HinfDiscretisation;
 use crate::scenario::{
     CriterionWeights, IntegratorSettings, ReferenceAcceleration, Requirements, UncertaintySettings,
+    check_ranking, read_ron,
 };
 
 /// Standard deviations and seed of the measurement noise of a spatial robot: white Gaussian
@@ -104,19 +104,9 @@ impl SpatialScenario {
     /// Reads and checks a spatial scenario file (ranges and lengths; that q_in and q_fin fit
     /// the robot is checked when the robot is read, [`super::SpatialSetup::new`]).
     pub fn load(path: &Path) -> Result<Self, SimError> {
-        let text = std::fs::read_to_string(path).map_err(io(path))?;
-        let file: SpatialScenarioFile = ron::Options::default()
-            .with_default_extension(formats::ron_text::ron_extensions())
-            .from_str(&text)
-            .map_err(|e| SimError::Parse {
-                path: path.to_path_buf(),
-                line: e.span.start.line,
-                col: e.span.start.col,
-                message: e.code.to_string(),
-            })?;
         let scenario = Self {
             path: path.to_path_buf(),
-            file,
+            file: read_ron(path)?,
         };
         scenario.validate()?;
         Ok(scenario)
@@ -167,6 +157,14 @@ impl SpatialScenario {
                 return Err(invalid(&format!("{field}[{k}]"), *value, "must be finite (rad)"));
             }
         }
+        if f.record_rate_hz > f.control_rate_hz {
+            return Err(invalid(
+                "record_rate_hz",
+                f.record_rate_hz,
+                "must not exceed control_rate_hz",
+            ));
+        }
+        check_ranking(&self.path, &f.requirements, &f.criterion_weights)?;
         if f.designs.is_empty() {
             return Err(SimError::Setting {
                 path: self.path.clone(),

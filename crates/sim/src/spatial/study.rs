@@ -1,56 +1,13 @@
-//! The spatial study over the scenario's designs: read every controller file (up to date
-//! with its design), run each controller on the scenario, optionally over Monte Carlo draws.
-
-use std::path::Path;
-
-use formats::cache::current_controller;
-use formats::{Design, Toolchain};
-use rayon::prelude::*;
+//! The spatial study over the scenario's designs: run each controller (read with
+//! [`crate::study::load_controllers`], up to date with its design) on the scenario, optionally
+//! over Monte Carlo draws.
 
 use super::record::SpatialRecord;
 use super::run::{SpatialRunOptions, SpatialSetup};
 use crate::SimError;
-use crate::complexity::Complexity;
 use crate::metrics::Metrics;
 use crate::monte_carlo::MonteCarloStats;
-use crate::study::{ControllerSummary, StudyController};
-
-/// The controllers of the spatial scenario's designs, read from `controllers_dir`; each must
-/// be up to date with its design for `toolchain`, else [`SimError::StaleController`].
-pub fn controllers(
-    setup: &SpatialSetup,
-    controllers_dir: &Path,
-    toolchain: &Toolchain,
-) -> Result<Vec<StudyController>, SimError> {
-    setup
-        .scenario
-        .file
-        .designs
-        .iter()
-        .map(|reference| {
-            let design_path = setup.scenario.resolve(reference);
-            let design = Design::load(&design_path)?;
-            let (controller_path, found) = current_controller(&design, controllers_dir, toolchain)?;
-            let file = found.map_err(|stale| SimError::StaleController {
-                design: design_path.clone(),
-                controller: controller_path.clone(),
-                reason: stale.to_string(),
-            })?;
-            let name = design_path
-                .file_stem()
-                .map_or_else(|| design.file.name.clone(), |s| s.to_string_lossy().into_owned());
-            Ok(StudyController {
-                name,
-                complexity: Complexity::of(&design, &file),
-                design_path,
-                design,
-                controller_path,
-                synthesised: false,
-                file,
-            })
-        })
-        .collect()
-}
+use crate::study::{ControllerSummary, StudyController, monte_carlo};
 
 /// The outcome for one controller.
 #[derive(Debug, Clone)]
@@ -157,29 +114,17 @@ pub fn run(
         });
     }
     if draws > 0 {
-        let jobs: Vec<(usize, u64)> = (0..outcomes.len())
-            .flat_map(|c| (0..draws as u64).map(move |d| (c, d)))
-            .collect();
-        let results: Vec<(usize, Metrics)> = jobs
-            .par_iter()
-            .map(|&(c, draw)| {
-                let ctl = &outcomes[c].controller;
-                let options = SpatialRunOptions {
-                    draw,
-                    ..SpatialRunOptions::default()
-                };
-                let m = setup.run(&ctl.name, &ctl.file, &options)?.metrics();
-                progress();
-                Ok((c, m))
-            })
-            .collect::<Result<_, SimError>>()?;
-        for (c, outcome) in outcomes.iter_mut().enumerate() {
-            let metrics: Vec<Metrics> = results
-                .iter()
-                .filter(|(i, _)| *i == c)
-                .map(|(_, m)| m.clone())
-                .collect();
-            outcome.monte_carlo = Some(MonteCarloStats::of(&metrics));
+        let run = |c: usize, draw: u64| {
+            let ctl: &StudyController = &outcomes[c].controller;
+            let options = SpatialRunOptions {
+                draw,
+                ..SpatialRunOptions::default()
+            };
+            Ok(setup.run(&ctl.name, &ctl.file, &options)?.metrics())
+        };
+        let stats = monte_carlo(outcomes.len(), draws, &run, progress)?;
+        for (outcome, stats) in outcomes.iter_mut().zip(stats) {
+            outcome.monte_carlo = Some(stats);
         }
     }
     Ok(SpatialStudy { setup, outcomes })
