@@ -71,6 +71,10 @@ pub struct SpatialScenarioFile {
     /// trajectory, the energy fractions of the PSM order, the SDP timing budget and the
     /// weights of the vertex plants.
     pub lpv: formats::spatial_lpv::SpatialLpvSettings,
+    /// The SDP cost of LPV/H∞ as `cargo xtask lpv-cost` measured and wrote it, relative to this
+    /// file; absent: the report says it was not measured.
+    #[serde(default)]
+    pub lpv_cost: Option<PathBuf>,
     /// What a controller must achieve to be ranked; none when absent.
     #[serde(default)]
     pub requirements: Requirements,
