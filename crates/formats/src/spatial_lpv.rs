@@ -454,8 +454,7 @@ impl SpatialLpvMeasurement {
         format!(
             "The paper's claim (Section IV.4, Table IV) in numbers: LPV/H∞ on the {}-DOF spatial \
              arm ({} scheduling parameters) needs {}; {}, against MB-PD/H∞'s single Riccati \
-             γ-iteration on one weighted plant (49 states in the study's 7-joint design), whose \
-             cost no scheduling parameter count enters.",
+             γ-iteration on one weighted plant, whose cost no scheduling parameter count enters.",
             self.joints,
             self.parameters,
             if orders.is_empty() {
