@@ -34,7 +34,14 @@ fn lpv_section(study: &SpatialStudy, quiet: bool) -> anyhow::Result<String> {
         .as_ref()
         .map(|p| {
             let path = setup.scenario.resolve(p);
-            SpatialLpvCost::load(&path).with_context(|| format!("reading the LPV/H∞ cost {}", path.display()))
+            SpatialLpvCost::load(&path).with_context(|| {
+                format!(
+                    "reading the LPV/H∞ cost {} that the scenario's lpv_cost names (measure it with \
+                     `cargo xtask lpv-cost --out {}`, or leave lpv_cost out)",
+                    path.display(),
+                    path.display()
+                )
+            })
         })
         .transpose()?;
     let mut text = reduction.markdown(cost.as_ref());

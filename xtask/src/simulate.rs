@@ -56,10 +56,11 @@ pub struct Args {
 
 /// Runs the controller once and writes the CSV (atomically).
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    let file = ControllerFile::load(&args.controller)?;
     let text = std::fs::read_to_string(&args.scenario)
         .with_context(|| format!("reading the scenario {}", args.scenario.display()))?;
     if sim::spatial::is_spatial_scenario(&text) {
-        return crate::simulate_spatial::run(args);
+        return crate::simulate_spatial::run(args, &file);
     }
     if args.q_in.is_some() || args.q_fin.is_some() {
         anyhow::bail!(
@@ -78,7 +79,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ),
         None => None,
     };
-    let file = ControllerFile::load(&args.controller)?;
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
     let options = RunOptions {

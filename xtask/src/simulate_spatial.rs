@@ -10,15 +10,15 @@ use sim::spatial::{SpatialRunOptions, SpatialScenario, SpatialSetup};
 
 use crate::simulate::{Args, tempfile_in};
 
-/// Runs a spatial controller once and writes the CSV (atomically).
-pub fn run(args: &Args) -> anyhow::Result<()> {
+/// Runs the spatial controller `file` (read from `args.controller`) once and writes the CSV
+/// (atomically).
+pub fn run(args: &Args, file: &ControllerFile) -> anyhow::Result<()> {
     if args.control_rate.is_some() {
         anyhow::bail!(
             "--control-rate is not available with a spatial scenario: set control_rate_hz in {}",
             args.scenario.display()
         );
     }
-    let file = ControllerFile::load(&args.controller)?;
     let scenario = SpatialScenario::load(&args.scenario)?;
     let setup =
         SpatialSetup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
@@ -51,7 +51,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         draw: args.seed,
     };
     let record = setup
-        .run(&file.name, &file, &options)
+        .run(&file.name, file, &options)
         .with_context(|| format!("simulating {}", args.controller.display()))?;
     let dir = match args.csv.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),

@@ -19,6 +19,7 @@ fn workspace(dir: &Path, duration: f64) {
         "spatial_mbpd_hinf.ron",
         "spart_7dof.urdf",
         "spart_7dof_appendages.ron",
+        "spatial_lpv_cost.ron",
     ] {
         std::fs::copy(designs().join(f), dir.join(f)).unwrap();
     }
