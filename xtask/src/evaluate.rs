@@ -1,5 +1,5 @@
-//! `cargo xtask evaluate [--json] [--monte-carlo N] [--quiet]`: the trade-off study over the
-//! scenario's designs.
+//! `cargo xtask evaluate [--json] [--monte-carlo N [--shard K/M [--out DIR]]] [--quiet]`: the
+//! trade-off study over the scenario's designs.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -35,6 +35,15 @@ pub struct Args {
     /// Print nothing but errors (and the JSON with --json); no progress bar.
     #[arg(long)]
     pub(crate) quiet: bool,
+    /// Run only shard K of M of the Monte Carlo draws (those with index ≡ K mod M, K from 0)
+    /// and write `shard-K-of-M.json` for `cargo xtask merge`; `auto` reads the Slurm array's
+    /// task id and count, `auto/M` a Kubernetes Indexed Job's JOB_COMPLETION_INDEX.
+    #[arg(long, value_name = "K/M|auto|auto/M")]
+    pub(crate) shard: Option<String>,
+    /// With --shard: the directory of the campaign's shard files (default: a new
+    /// `<reports>/run-NNNN/`).
+    #[arg(long, value_name = "DIR", requires = "shard")]
+    pub(crate) out: Option<PathBuf>,
 }
 
 /// The design files the scenario lists, resolved.
@@ -125,45 +134,72 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let text = std::fs::read_to_string(&args.scenario)
         .with_context(|| format!("reading the scenario {}", args.scenario.display()))?;
     if sim::spatial::is_spatial_scenario(&text) {
+        if args.shard.is_some() {
+            anyhow::bail!(
+                "--shard: {} is a spatial scenario, and only the planar study's Monte Carlo is sharded so far; \
+                 run the spatial study in one process (drop --shard)",
+                args.scenario.display()
+            );
+        }
         return crate::evaluate_spatial::run(args);
     }
+    let shard = args
+        .shard
+        .as_deref()
+        .map(|text| crate::campaign::shard_spec(text, args.monte_carlo))
+        .transpose()?;
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
     let controllers = current_controllers(&scenario_designs(&setup), args)?;
-    let chatty = !args.quiet && !args.json;
+    if let Some(spec) = shard {
+        return crate::campaign::run_shard(setup, controllers, spec, args);
+    }
     let bar = monte_carlo_bar((args.monte_carlo * controllers.len()) as u64, args.quiet)?;
     let tick = || bar.inc(1);
     let study = sim::study::run(setup, controllers, args.monte_carlo, &tick).context("running the study")?;
     bar.finish_and_clear();
     let dir = report::write(&study, &args.reports)
         .with_context(|| format!("writing the report into {}", args.reports.display()))?;
-    if args.json {
+    print_study(&study, &dir, args.monte_carlo, args.json, args.quiet)
+}
+
+/// Prints a study's outcome: the JSON summary with `json`, otherwise (unless `quiet`) Tables
+/// III and IV, the ranking, the Monte Carlo table and the report's path `dir`. Shared by
+/// `evaluate` and `merge`, which print the same for the same draws.
+pub(crate) fn print_study(
+    study: &sim::study::Study,
+    dir: &Path,
+    draws: usize,
+    json: bool,
+    quiet: bool,
+) -> anyhow::Result<()> {
+    if json {
         let value = serde_json::json!({
             "report_dir": dir,
             "scenario": study.setup.scenario.path,
-            "monte_carlo": args.monte_carlo,
-            "hinf_tracks_better": report::hinf_tracks_better(&study).map(|(b, _, _)| b),
-            "ranking": report::ranking::of_study(&study),
+            "monte_carlo": draws,
+            "hinf_tracks_better": report::hinf_tracks_better(study).map(|(b, _, _)| b),
+            "ranking": report::ranking::of_study(study),
             "controllers": study.outcomes.iter().map(|o| o.summary()).collect::<Vec<_>>(),
         });
         println!("{}", serde_json::to_string_pretty(&value)?);
-    } else if chatty {
+    } else if !quiet {
         println!(
             "\nTable III: computational effort\n\n{}",
-            report::table_iii(&study)
+            report::table_iii(study)
         );
         println!(
             "Table IV: the four criteria, measured\n\n{}",
-            report::table_iv(&study)
+            report::table_iv(study)
         );
         println!(
             "Ranking: requirements, Pareto front, weighted score\n\n{}",
-            report::ranking_text(&study)
+            report::ranking_text(study)
         );
-        if let Some(mc) = report::monte_carlo_table(&study) {
+        if let Some(mc) = report::monte_carlo_table(study) {
             println!("Monte Carlo: mean [5th, 95th percentile]\n\n{mc}");
         }
-        if let Some((better, e, t)) = report::hinf_tracks_better(&study) {
+        if let Some((better, e, t)) = report::hinf_tracks_better(study) {
             println!(
                 "MB-PD/H∞ vs MB-PD: {e:.3e} x the RMS error at {t:.3} x the RMS torque: {}",
                 if better {

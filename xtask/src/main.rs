@@ -8,6 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 mod analyze;
 mod bench_hinf;
+mod campaign;
 mod evaluate;
 mod evaluate_spatial;
 mod hinf_text;
@@ -54,6 +55,9 @@ enum Command {
     Simulate(simulate::Args),
     /// The trade-off study over the scenario's designs: tables, report, plots.
     Evaluate(evaluate::Args),
+    /// Merge the shard files of a sharded Monte Carlo (`evaluate --shard K/M`) into the report
+    /// and JSON a single run gives.
+    Merge(campaign::MergeArgs),
     /// The frequency-domain views of an H∞ controller file: σ plots, specification, margins.
     Analyze(analyze::Args),
     /// Run the H∞ synthesis on the COMPleib benchmark plants and judge every result.
@@ -72,6 +76,7 @@ fn main() -> ExitCode {
         Command::Model(args) => model::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Evaluate(args) => evaluate::run(args),
+        Command::Merge(args) => campaign::merge(args),
         Command::Analyze(args) => analyze::run(args),
         Command::BenchHinf(args) => bench_hinf::run(args),
         Command::LpvCost(args) => lpv_cost::run(args),

@@ -2,33 +2,19 @@
 //! errors with a non-zero exit and no partial files on bad input.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
-fn designs() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../designs")
-}
+mod planar;
 
 /// The repository's designs in `dir`, the scenario shortened to 5 s.
 fn workspace(dir: &Path) {
-    for f in ["mbpd.ron", "mbpd_hinf.ron", "lpv_hinf.ron", "plant.ron"] {
-        std::fs::copy(designs().join(f), dir.join(f)).unwrap();
-    }
-    let text = std::fs::read_to_string(designs().join("scenario.ron")).unwrap();
-    std::fs::write(
-        dir.join("scenario.ron"),
-        text.replace("duration_s: 60.0,", "duration_s: 5.0,"),
-    )
-    .unwrap();
+    planar::planar_workspace(dir, 5.0);
 }
 
 fn xtask(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .unwrap()
+    planar::xtask(dir, args)
 }
 
 const EVALUATE: [&str; 9] = [

@@ -148,6 +148,9 @@ pub enum SimError {
         /// When.
         t: f64,
     },
+    /// A sharded campaign cannot be run or merged.
+    #[error(transparent)]
+    Campaign(#[from] crate::campaign::CampaignError),
     /// A plot could not be drawn.
     #[error("plot {path}: {message}")]
     Plot {

@@ -10,13 +10,15 @@
 //! * [`law`] — controller file → runtime law.
 //! * [`closed_loop`] — one run; [`record`], [`metrics`]: what it measures.
 //! * [`run`] — a run set up from a scenario and a controller file (`xtask simulate`).
-//! * [`study`] — the trade-off study over the designs (`xtask evaluate`), [`monte_carlo`].
+//! * [`study`] — the trade-off study over the designs (`xtask evaluate`), [`monte_carlo`];
+//!   [`campaign`]: its Monte Carlo split into shards over machines, and their merge.
 //! * [`analysis`] — the frequency-domain views of an H∞ controller file (`xtask analyze`).
 //! * [`report`], [`plot`]: `reports/<run>/`.
 
 #![warn(missing_docs)]
 
 pub mod analysis;
+pub mod campaign;
 pub mod closed_loop;
 pub mod complexity;
 mod error;

@@ -3,13 +3,13 @@
 //! per-step time of the law.
 
 use ffsms::nalgebra::Vector2;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::record::Record;
 
 /// The metrics of one run. Per-joint values are in joint order (joint 1 first), one entry
 /// per joint: 2 for the planar arm, N for a spatial robot.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// RMS of e = q_d − q over the control samples, per joint (rad).
     pub rms_error_per_joint_rad: Vec<f64>,

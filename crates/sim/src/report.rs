@@ -27,7 +27,7 @@ use describe::DesignFacts;
 pub use tables::{failure_text, paper_step_time_ms, ranking_text, table_iii, table_iv, table_iv_marks};
 
 fn by_kind<'a>(study: &'a Study, kind: &str) -> Option<&'a ControllerOutcome> {
-    study.outcomes.iter().find(|o| o.record.kind == kind)
+    study.outcomes.iter().find(|o| o.kind == kind)
 }
 
 /// Relative difference within which two RMS torques count as "similar" (25 %).
@@ -80,12 +80,11 @@ fn outcome_text(study: &Study, facts: &[DesignFacts]) -> String {
     let pd_facts = facts
         .iter()
         .zip(&study.outcomes)
-        .find_map(|(f, o)| (o.record.kind == "mbpd_hinf").then_some(f.pd).flatten());
-    let hinf_weights = facts.iter().zip(&study.outcomes).find_map(|(f, o)| {
-        (o.record.kind == "mbpd_hinf")
-            .then(|| f.weights.clone())
-            .flatten()
-    });
+        .find_map(|(f, o)| (o.kind == "mbpd_hinf").then_some(f.pd).flatten());
+    let hinf_weights = facts
+        .iter()
+        .zip(&study.outcomes)
+        .find_map(|(f, o)| (o.kind == "mbpd_hinf").then(|| f.weights.clone()).flatten());
     let bandwidth = pd_facts.map_or("the bandwidth ω_h of (9)".to_string(), |p| {
         format!(
             "the bandwidth of (9), ω_h = ω_res / {} ({:.4} rad/s with the {} frequency)",
@@ -352,23 +351,39 @@ fn frequency_views(study: &Study, dir: &Path) -> Result<Vec<frequency::Section>,
     Ok(sections)
 }
 
-/// Writes `reports/<run>/` for `study` and returns its path.
+/// Writes `reports/<run>/` for `study` ([`write_time_series`] and [`write_text`]) and
+/// returns its path.
 pub fn write(study: &Study, reports: &Path) -> Result<PathBuf, SimError> {
     write_run_dir(reports, |dir| {
-        for o in &study.outcomes {
-            write_csv(&dir.join(format!("{}.csv", o.controller.name)), &o.record)?;
-        }
-        let records: Vec<_> = study.outcomes.iter().map(|o| &o.record).collect();
-        plot::write_all(dir, &records)?;
-        let analyses = frequency_views(study, dir)?;
-        let md = dir.join("report.md");
-        std::fs::write(&md, markdown(study, &analyses)).map_err(io(&md))
+        write_time_series(study, dir)?;
+        write_text(study, dir)
     })
 }
 
+/// Writes the nominal runs' time series into `dir`: one CSV per controller and the plots
+/// (nothing for a study merged from shards: shard 0 wrote them).
+pub fn write_time_series(study: &Study, dir: &Path) -> Result<(), SimError> {
+    let records: Vec<_> = study.outcomes.iter().filter_map(|o| o.record.as_ref()).collect();
+    if records.is_empty() {
+        return Ok(());
+    }
+    for r in &records {
+        write_csv(&dir.join(format!("{}.csv", r.name)), r)?;
+    }
+    plot::write_all(dir, &records)
+}
+
+/// Writes `dir/report.md` and the frequency-domain figures it shows.
+pub fn write_text(study: &Study, dir: &Path) -> Result<(), SimError> {
+    let analyses = frequency_views(study, dir)?;
+    let md = dir.join("report.md");
+    std::fs::write(&md, markdown(study, &analyses)).map_err(io(&md))
+}
+
 /// Fills a staging directory in `reports` with `fill`, then renames it to the next free
-/// `reports/run-NNNN/` and returns that path: a failed report leaves no run directory.
-pub(crate) fn write_run_dir(
+/// `reports/run-NNNN/` and returns that path: a failed report leaves no run directory, and
+/// processes started at once never share one.
+pub fn write_run_dir(
     reports: &Path,
     fill: impl FnOnce(&Path) -> Result<(), SimError>,
 ) -> Result<PathBuf, SimError> {

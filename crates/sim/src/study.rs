@@ -12,7 +12,7 @@ use serde::Serialize;
 use crate::SimError;
 use crate::complexity::Complexity;
 use crate::metrics::Metrics;
-use crate::monte_carlo::MonteCarloStats;
+use crate::monte_carlo::{DrawMetrics, MonteCarloStats};
 use crate::record::Record;
 use crate::run::{RunOptions, Setup};
 
@@ -90,35 +90,50 @@ pub fn load_controllers(
         .collect()
 }
 
-/// Monte Carlo over `draws` draws of each of `controllers` controllers, in parallel:
-/// `run(c, draw)` gives controller c's metrics on one draw; `progress` is called after each.
+/// Monte Carlo over the draws `indices` (global draw numbers) of each of `controllers`
+/// controllers, in parallel: `run(c, draw)` gives controller c's metrics on one draw;
+/// `progress` is called after each. Returns, per draw in the order of `indices`, the metrics
+/// of every controller.
+pub(crate) fn monte_carlo_draws(
+    controllers: usize,
+    indices: &[u64],
+    run: &(dyn Fn(usize, u64) -> Result<Metrics, SimError> + Sync),
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<Vec<DrawMetrics>>, SimError> {
+    let jobs: Vec<(usize, u64)> = indices
+        .iter()
+        .flat_map(|&d| (0..controllers).map(move |c| (c, d)))
+        .collect();
+    let results: Vec<DrawMetrics> = jobs
+        .par_iter()
+        .map(|&(c, draw)| {
+            let m = DrawMetrics::of(&run(c, draw)?);
+            progress();
+            Ok(m)
+        })
+        .collect::<Result<_, SimError>>()?;
+    Ok(results.chunks(controllers.max(1)).map(<[_]>::to_vec).collect())
+}
+
+/// The statistics of each of `controllers` controllers over `draws` (per draw, per
+/// controller), reduced in draw order.
+pub fn monte_carlo_stats(controllers: usize, draws: &[Vec<DrawMetrics>]) -> Vec<MonteCarloStats> {
+    (0..controllers)
+        .map(|c| MonteCarloStats::of(&draws.iter().map(|d| d[c]).collect::<Vec<_>>()))
+        .collect()
+}
+
+/// Monte Carlo over draws 0 … draws − 1 of each of `controllers` controllers, in parallel
+/// ([`monte_carlo_draws`]), reduced to statistics per controller.
 pub(crate) fn monte_carlo(
     controllers: usize,
     draws: usize,
     run: &(dyn Fn(usize, u64) -> Result<Metrics, SimError> + Sync),
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<MonteCarloStats>, SimError> {
-    let jobs: Vec<(usize, u64)> = (0..controllers)
-        .flat_map(|c| (0..draws as u64).map(move |d| (c, d)))
-        .collect();
-    let results: Vec<(usize, Metrics)> = jobs
-        .par_iter()
-        .map(|&(c, draw)| {
-            let m = run(c, draw)?;
-            progress();
-            Ok((c, m))
-        })
-        .collect::<Result<_, SimError>>()?;
-    Ok((0..controllers)
-        .map(|c| {
-            let metrics: Vec<Metrics> = results
-                .iter()
-                .filter(|(i, _)| *i == c)
-                .map(|(_, m)| m.clone())
-                .collect();
-            MonteCarloStats::of(&metrics)
-        })
-        .collect())
+    let indices: Vec<u64> = (0..draws as u64).collect();
+    let per_draw = monte_carlo_draws(controllers, &indices, run, progress)?;
+    Ok(monte_carlo_stats(controllers, &per_draw))
 }
 
 /// The outcome for one controller.
@@ -126,8 +141,11 @@ pub(crate) fn monte_carlo(
 pub struct ControllerOutcome {
     /// The controller.
     pub controller: StudyController,
-    /// The scenario run (draw 0).
-    pub record: Record,
+    /// The law's kind (`kind_name` of the controller file).
+    pub kind: &'static str,
+    /// The scenario run (draw 0); `None` in a study merged from shards, whose time series
+    /// shard 0 wrote.
+    pub record: Option<Record>,
     /// Its metrics.
     pub metrics: Metrics,
     /// Monte Carlo statistics, when asked for.
@@ -182,7 +200,7 @@ impl ControllerOutcome {
         let m = &self.metrics;
         ControllerSummary {
             name: self.controller.name.clone(),
-            kind: self.record.kind,
+            kind: self.kind,
             rms_error_rad: m.rms_error_rad,
             max_error_rad: m.max_error_rad,
             rms_torque_nm: m.rms_torque_nm,
@@ -214,7 +232,8 @@ pub fn run(
         let metrics = Metrics::of(&record);
         outcomes.push(ControllerOutcome {
             controller: c,
-            record,
+            kind: record.kind,
+            record: Some(record),
             metrics,
             monte_carlo: None,
         });

@@ -33,7 +33,7 @@ pub fn table_iii(study: &Study) -> String {
         "| controller | paper, MATLAB (ms per loop) | ours: `step` median (µs) | ours: `step` p99 (µs) |\n|---|---|---|---|\n",
     );
     for o in &study.outcomes {
-        let paper = paper_step_time_ms(o.record.kind).map_or("-".into(), |v| format!("{v:.2}"));
+        let paper = paper_step_time_ms(o.kind).map_or("-".into(), |v| format!("{v:.2}"));
         let _ = writeln!(
             s,
             "| {} | {paper} | {:.3} | {:.3} |",
@@ -101,7 +101,7 @@ pub fn table_iv(study: &Study) -> String {
             plus(m[1]),
             plus(m[2]),
             plus(m[3]),
-            paper_marks(o.record.kind).join(" "),
+            paper_marks(o.kind).join(" "),
         );
     }
     s
@@ -183,7 +183,7 @@ pub fn ranking_text(study: &Study) -> String {
     order.sort_by_key(|&i| ranked[i].rank.unwrap_or(usize::MAX));
     for i in order {
         let r = &ranked[i];
-        let kind = study.outcomes[i].record.kind;
+        let kind = study.outcomes[i].kind;
         let requirements = if r.is_ranked() {
             "met".to_string()
         } else {
