@@ -122,14 +122,7 @@ fn merge_study(args: &MergeArgs) -> anyhow::Result<sim::study::Study> {
     let scenario = Scenario::load(scenario_path)
         .with_context(|| format!("reading the scenario {} the shards ran", scenario_path.display()))?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", scenario_path.display()))?;
-    let designs: Vec<PathBuf> = setup
-        .scenario
-        .file
-        .designs
-        .iter()
-        .map(|d| setup.scenario.resolve(d))
-        .collect();
-    let controllers = sim::study::load_controllers(&designs, &args.controllers, &crate::toolchain())
+    let controllers = sim::study::controllers(&setup, &args.controllers, &crate::toolchain())
         .with_context(|| format!("reading the controllers in {}", args.controllers.display()))?;
     campaign::monte_carlo::merge(&args.dir, setup, controllers)
         .with_context(|| format!("merging the shards in {}", args.dir.display()))

@@ -46,17 +46,6 @@ pub struct Args {
     pub(crate) out: Option<PathBuf>,
 }
 
-/// The design files the scenario lists, resolved.
-fn scenario_designs(setup: &Setup) -> Vec<PathBuf> {
-    let scenario = &setup.scenario;
-    scenario
-        .file
-        .designs
-        .iter()
-        .map(|d| scenario.resolve(d))
-        .collect()
-}
-
 /// Synthesises (and writes into `dir`) every design whose controller file is missing, of
 /// another format, unreadable, or written for another design hash or toolchain; returns the
 /// design files it synthesised.
@@ -150,7 +139,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .transpose()?;
     let scenario = Scenario::load(&args.scenario)?;
     let setup = Setup::new(scenario).with_context(|| format!("setting up {}", args.scenario.display()))?;
-    let controllers = current_controllers(&scenario_designs(&setup), args)?;
+    let controllers = current_controllers(&setup.scenario.designs(), args)?;
     if let Some(spec) = shard {
         return crate::campaign::run_shard(setup, controllers, spec, args);
     }

@@ -309,6 +309,11 @@ impl Scenario {
         )
     }
 
+    /// The design files the scenario lists, resolved.
+    pub fn designs(&self) -> Vec<PathBuf> {
+        self.file.designs.iter().map(|d| self.resolve(d)).collect()
+    }
+
     /// A path the scenario names, resolved relative to the scenario file.
     pub fn resolve(&self, reference: &Path) -> PathBuf {
         formats::physical::resolve_reference(&self.path, reference)

@@ -46,14 +46,7 @@ pub fn controllers(
     controllers_dir: &Path,
     toolchain: &Toolchain,
 ) -> Result<Vec<StudyController>, SimError> {
-    let designs: Vec<PathBuf> = setup
-        .scenario
-        .file
-        .designs
-        .iter()
-        .map(|reference| setup.scenario.resolve(reference))
-        .collect();
-    load_controllers(&designs, controllers_dir, toolchain)
+    load_controllers(&setup.scenario.designs(), controllers_dir, toolchain)
 }
 
 /// The controllers of the design files `designs`, read from `controllers_dir`, each up to
