@@ -29,9 +29,10 @@ use crate::options::{HinfOptions, LpvOptions};
 use crate::ron_text::{locate_field, locate_field_occurrence, parse_ron};
 use crate::spatial::{SpatialMbPdHinfSpec, SpatialMbPdSpec};
 use crate::specs::{LpvHinfSpec, MbPdHinfSpec, MbPdSpec};
+use crate::sweep::SweepOrigin;
 
 /// A design file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DesignFile {
     /// Name of the design; the controller is written to `<name>.controller.ron`.
@@ -44,10 +45,29 @@ pub struct DesignFile {
     /// Polytopic (LMI) synthesis settings, for `Polytope` and `LpvHinf` designs.
     #[serde(default)]
     pub lpv: LpvOptions,
+    /// Set in the design files a trade-off sweep writes: which sweep, which variant of which
+    /// base design, and the values its parameters took ([`crate::sweep`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sweep: Option<SweepOrigin>,
+}
+
+impl DesignFile {
+    /// The references to other files this design holds (the plant description, or a spatial
+    /// design's URDF and appendages file), as written: relative to the design file.
+    pub fn references_mut(&mut self) -> Vec<&mut PathBuf> {
+        match &mut self.plant {
+            PlantSpec::StateSpace(_) | PlantSpec::MixedSensitivity(_) | PlantSpec::Polytope(_) => Vec::new(),
+            PlantSpec::MbPd(m) => vec![&mut m.physical],
+            PlantSpec::MbPdHinf(h) => vec![&mut h.mbpd.physical],
+            PlantSpec::LpvHinf(l) => vec![&mut l.physical],
+            PlantSpec::SpatialMbPd(m) => vec![&mut m.robot, &mut m.appendages],
+            PlantSpec::SpatialMbPdHinf(h) => vec![&mut h.mbpd.robot, &mut h.mbpd.appendages],
+        }
+    }
 }
 
 /// The kinds of design.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub enum PlantSpec {
     /// A generalized plant given directly (like `hinfsyn(P, nmeas, ncon)`).
     StateSpace(PartitionedPlant),

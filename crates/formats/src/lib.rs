@@ -12,6 +12,8 @@
 //!   MB-PD/H∞ plant specifications;
 //! - [`controller_file`], [`certificate`], [`psm`]: controller files, the certificate records
 //!   they carry and the PSM record of LPV/H∞ controllers;
+//! - [`sweep`]: sweep files (a grid over a design's parameters, set by their paths) and the
+//!   variant designs they give;
 //! - [`cache`]: whether a controller file can be reused (format, design hash, toolchain);
 //! - [`matrix_rows`], [`ron_text`]: matrices as rows, RON parsing with positions and atomic
 //!   writes.
@@ -34,6 +36,7 @@ pub mod ron_text;
 pub mod spatial;
 pub mod spatial_lpv;
 pub mod specs;
+pub mod sweep;
 pub mod weights;
 
 pub use certificate::{

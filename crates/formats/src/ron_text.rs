@@ -76,28 +76,37 @@ pub fn locate_field_occurrence(source: &str, field: &str, occurrence: usize) -> 
     None
 }
 
-/// Writes `value` as pretty RON to `path` atomically: a temporary file in the same directory,
-/// synced, then renamed, so a reader never sees a partial file and a failure leaves none.
-pub fn write_ron_atomically<T: Serialize>(value: &T, path: &Path) -> Result<PathBuf, FormatError> {
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
-    let text = ron::ser::to_string_pretty(
+/// `value` as pretty RON in the style of our files (no struct names, the extensions of
+/// [`ron_extensions`]).
+pub fn to_ron_text<T: Serialize>(value: &T) -> Result<String, ron::Error> {
+    ron::ser::to_string_pretty(
         value,
         ron::ser::PrettyConfig::default()
             .struct_names(false)
             .compact_arrays(true)
             .extensions(ron_extensions()),
     )
-    .map_err(|e| FormatError::Io {
+}
+
+/// Writes `value` as pretty RON to `path` atomically: a temporary file in the same directory,
+/// synced, then renamed, so a reader never sees a partial file and a failure leaves none.
+pub fn write_ron_atomically<T: Serialize>(value: &T, path: &Path) -> Result<PathBuf, FormatError> {
+    let text = to_ron_text(value).map_err(|e| FormatError::Io {
         path: path.to_path_buf(),
         source: std::io::Error::other(e.to_string()),
     })?;
+    write_text_atomically(&format!("{text}\n"), path)
+}
+
+/// Writes `text` to `path` atomically, as [`write_ron_atomically`] does.
+pub fn write_text_atomically(text: &str, path: &Path) -> Result<PathBuf, FormatError> {
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(io(&dir))?;
     let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(io(&dir))?;
     tmp.write_all(text.as_bytes()).map_err(io(path))?;
-    tmp.write_all(b"\n").map_err(io(path))?;
     tmp.as_file().sync_all().map_err(io(path))?;
     tmp.persist(path).map_err(|e| FormatError::Io {
         path: path.to_path_buf(),
