@@ -17,6 +17,7 @@ mod model;
 mod model_spatial;
 mod simulate;
 mod simulate_spatial;
+mod sweep;
 mod synth_cmd;
 
 /// A spinner showing the current step of a long synthesis, on a terminal only and not with
@@ -54,6 +55,9 @@ enum Command {
     Simulate(simulate::Args),
     /// The trade-off study over the scenario's designs: tables, report, plots.
     Evaluate(evaluate::Args),
+    /// The trade-off sweep: every variant of a design over a grid of weights, synthesised and
+    /// evaluated, with the Pareto front of RMS error against RMS torque.
+    Sweep(sweep::Args),
     /// The frequency-domain views of an H∞ controller file: σ plots, specification, margins.
     Analyze(analyze::Args),
     /// Run the H∞ synthesis on the COMPleib benchmark plants and judge every result.
@@ -72,6 +76,7 @@ fn main() -> ExitCode {
         Command::Model(args) => model::run(args),
         Command::Simulate(args) => simulate::run(args),
         Command::Evaluate(args) => evaluate::run(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::BenchHinf(args) => bench_hinf::run(args),
         Command::LpvCost(args) => lpv_cost::run(args),

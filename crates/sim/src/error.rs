@@ -103,6 +103,23 @@ pub enum SimError {
     /// A design or controller file cannot be read, parsed or checked.
     #[error(transparent)]
     Format(#[from] formats::FormatError),
+    /// A sweep file cannot be read, or one of its variants not built.
+    #[error(transparent)]
+    Sweep(#[from] formats::sweep::SweepError),
+    /// Sweep results handed to the report out of k order, or repeated.
+    #[error("sweep results out of order: {found} after {after}; give each variant once, in k order")]
+    SweepOrder {
+        /// The previous result's k.
+        after: String,
+        /// The result that follows it.
+        found: String,
+    },
+    /// An output directory that already holds files.
+    #[error("{} exists and is not empty: choose another directory or remove it", path.display())]
+    OutputExists {
+        /// The directory.
+        path: PathBuf,
+    },
     /// A controller file is missing or out of date with its design.
     #[error(
         "{}: {reason}: synthesise it again (`cargo xtask synth {}`, or `cargo xtask evaluate`, which synthesises stale controllers)",

@@ -13,6 +13,7 @@
 //! * [`study`] — the trade-off study over the designs (`xtask evaluate`), [`monte_carlo`].
 //! * [`analysis`] — the frequency-domain views of an H∞ controller file (`xtask analyze`).
 //! * [`report`], [`plot`]: `reports/<run>/`.
+//! * [`sweep`] — the trade-off sweep over a design's weights (`xtask sweep`).
 
 #![warn(missing_docs)]
 
@@ -32,6 +33,7 @@ pub mod run;
 pub mod scenario;
 pub mod spatial;
 pub mod study;
+pub mod sweep;
 pub use ffsms::trajectory;
 
 pub use error::SimError;

@@ -1,7 +1,7 @@
 //! Monte Carlo statistics over uncertainty and noise draws: mean, 5th and 95th percentiles of
 //! each metric.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::metrics::{Metrics, quantile};
 
@@ -10,7 +10,7 @@ use crate::metrics::{Metrics, quantile};
 pub const MAX_DRAWS: usize = 10_000;
 
 /// Mean and the 5th and 95th percentiles of one metric over the draws.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Spread {
     /// Mean.
     pub mean: f64,
@@ -33,7 +33,7 @@ impl Spread {
 }
 
 /// The statistics of one controller over the draws.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MonteCarloStats {
     /// Number of draws.
     pub draws: usize,

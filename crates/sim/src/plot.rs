@@ -195,7 +195,7 @@ pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
 
 /// A tick label with four significant digits: plain for magnitudes in [1e-3, 1e4), scientific
 /// otherwise, and `0` for values that are zero up to rounding of the axis range.
-fn tick_label(v: f64) -> String {
+pub(crate) fn tick_label(v: f64) -> String {
     let a = v.abs();
     if a < 1e-12 {
         "0".to_string()

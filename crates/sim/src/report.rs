@@ -304,20 +304,20 @@ pub fn markdown(study: &Study, frequency: &[frequency::Section]) -> String {
     s
 }
 
-fn next_run_name(reports: &Path) -> Result<String, SimError> {
+fn next_run_name(reports: &Path, prefix: &str) -> Result<String, SimError> {
     let mut highest = 0;
     for entry in std::fs::read_dir(reports).map_err(io(reports))? {
         let entry = entry.map_err(io(reports))?;
         if let Some(n) = entry
             .file_name()
             .to_str()
-            .and_then(|n| n.strip_prefix("run-"))
+            .and_then(|n| n.strip_prefix(prefix))
             .and_then(|n| n.parse::<u32>().ok())
         {
             highest = highest.max(n);
         }
     }
-    Ok(format!("run-{:04}", highest + 1))
+    Ok(format!("{prefix}{:04}", highest + 1))
 }
 
 /// Writes one record's time series as CSV to `path`.
@@ -372,6 +372,15 @@ pub(crate) fn write_run_dir(
     reports: &Path,
     fill: impl FnOnce(&Path) -> Result<(), SimError>,
 ) -> Result<PathBuf, SimError> {
+    write_numbered_dir(reports, "run-", fill)
+}
+
+/// [`write_run_dir`] for directories named `<prefix>NNNN` (`run-`, `sweep-`).
+pub(crate) fn write_numbered_dir(
+    reports: &Path,
+    prefix: &str,
+    fill: impl FnOnce(&Path) -> Result<(), SimError>,
+) -> Result<PathBuf, SimError> {
     std::fs::create_dir_all(reports).map_err(io(reports))?;
     let tmp = tempfile::Builder::new()
         .prefix(".incomplete-")
@@ -380,7 +389,7 @@ pub(crate) fn write_run_dir(
     fill(tmp.path())?;
     let staged = tmp.keep();
     loop {
-        let target = reports.join(next_run_name(reports)?);
+        let target = reports.join(next_run_name(reports, prefix)?);
         if target.exists() {
             continue;
         }

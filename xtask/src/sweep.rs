@@ -1,0 +1,112 @@
+//! `cargo xtask sweep SWEEP.ron [--out DIR] [--reports DIR] [--json] [--quiet] [--sequential]`:
+//! the trade-off sweep over a design's weights (`sim::sweep`).
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context;
+use formats::{ControllerFile, Design};
+use indicatif::{ProgressBar, ProgressStyle};
+use sim::sweep::{Destination, SweepPlan};
+
+/// Arguments of `sweep`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The sweep file (e.g. designs/sweep_mbpd_hinf.ron).
+    pub(crate) sweep: PathBuf,
+    /// The output directory (must not exist, or be empty); default the next free
+    /// `<reports>/sweep-NNNN/`.
+    #[arg(long)]
+    pub(crate) out: Option<PathBuf>,
+    /// Directory of the numbered outputs when --out is not given.
+    #[arg(long, default_value = "reports")]
+    pub(crate) reports: PathBuf,
+    /// Print a JSON summary instead of the table.
+    #[arg(long)]
+    pub(crate) json: bool,
+    /// Print nothing but errors (and the JSON with --json); no progress bar.
+    #[arg(long)]
+    pub(crate) quiet: bool,
+    /// Evaluate the variants one after another instead of in parallel.
+    #[arg(long)]
+    pub(crate) sequential: bool,
+}
+
+/// The progress bar over `total` designs: hidden with `--quiet` or when stderr is not a
+/// terminal.
+fn variant_bar(total: u64, quiet: bool) -> anyhow::Result<ProgressBar> {
+    if quiet || !std::io::stderr().is_terminal() {
+        return Ok(ProgressBar::hidden());
+    }
+    let bar = ProgressBar::new(total);
+    bar.set_style(
+        ProgressStyle::with_template("sweep {bar:40} {pos}/{len} designs, {elapsed} (eta {eta})")
+            .context("progress bar template")?,
+    );
+    Ok(bar)
+}
+
+/// Evaluates every variant and the base design, writes the output directory, prints.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let plan = SweepPlan::load(&args.sweep)
+        .with_context(|| format!("reading the sweep {}", args.sweep.display()))?;
+    let toolchain = crate::toolchain();
+    let synthesize = |design: &Design| -> Result<ControllerFile, String> {
+        synth::pipeline::synthesize_design(design, &toolchain).map_err(|e| formats::error_chain(&e))
+    };
+    let count = plan.sweep.len();
+    let bar = variant_bar(count as u64 + 1, args.quiet)?;
+    let tick = || bar.inc(1);
+    let base = sim::sweep::evaluate_base(&plan, &synthesize);
+    tick();
+    let ks: Vec<usize> = (0..count).collect();
+    let runs = sim::sweep::evaluate_variants(&plan, &ks, &synthesize, !args.sequential, &tick)
+        .with_context(|| format!("evaluating the variants of {}", args.sweep.display()))?;
+    bar.finish_and_clear();
+    let parameters = plan
+        .sweep
+        .file
+        .parameters
+        .iter()
+        .map(|p| p.path.clone())
+        .collect();
+    let results = runs.iter().map(|r| r.result.clone()).collect();
+    let report = sim::sweep::report(parameters, base.result, results).context("the sweep's report")?;
+    let destination = match &args.out {
+        Some(dir) => Destination::Exact(dir.clone()),
+        None => Destination::Numbered(args.reports.clone()),
+    };
+    let dir = sim::sweep::write(&destination, &plan, &runs, &report).with_context(|| match &destination {
+        Destination::Exact(d) => format!("writing the sweep into {}", d.display()),
+        Destination::Numbered(d) => format!("writing the sweep into {}", d.display()),
+    })?;
+    let elapsed = start.elapsed().as_secs_f64();
+    if args.json {
+        let value = serde_json::json!({
+            "out_dir": dir,
+            "sweep": plan.sweep.path,
+            "base_design": plan.sweep.base.path,
+            "scenario": plan.setup.scenario.path,
+            "variants": count,
+            "evaluated": report.variants.iter().filter(|r| r.evaluation().is_some()).count(),
+            "pareto": report.pareto,
+            "base_position": report.base_position,
+            "base": report.base,
+            "results": report.variants,
+            "elapsed_s": elapsed,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else if !args.quiet {
+        println!("{}", report.table());
+        println!("Pareto-optimal: {:?}", report.pareto);
+        println!("{}\n", report.base_text());
+        for failure in report.failures() {
+            println!("failed       {failure}");
+        }
+        println!("sweep        {count} variants and the base design in {elapsed:.1} s");
+        println!("report       {}", dir.join("report.md").display());
+    }
+    Ok(())
+}
