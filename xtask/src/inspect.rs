@@ -398,6 +398,17 @@ fn inspect_design(args: &Args) -> anyhow::Result<()> {
     use formats::{Design, PlantSpec};
     let design = Design::load(&args.file)?;
     println!("design       {}", design.file.name);
+    if let Some(origin) = &design.file.sweep {
+        println!(
+            "sweep        variant {} of {} (base design {})",
+            origin.variant,
+            origin.file.display(),
+            origin.base.display()
+        );
+        for set in &origin.values {
+            println!("{:<12} {} = {}", "", set.path, set.value);
+        }
+    }
     if let PlantSpec::MixedSensitivity(spec) = &design.file.plant {
         println!("kind         mixed sensitivity (u = K e, e = r − y)");
         let checked = spec.check(&design)?;

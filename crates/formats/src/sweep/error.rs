@@ -50,7 +50,7 @@ pub enum SweepError {
         /// The parameter's path.
         path: String,
         /// What is wrong.
-        source: PathError,
+        source: Box<PathError>,
     },
     /// A value fits the type at its path but the design file it gives is not valid.
     #[error("{}: {what}{value}: the design is not valid with it: {message}", sweep.display())]

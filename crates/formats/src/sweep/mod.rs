@@ -208,7 +208,7 @@ impl Sweep {
         path::set(root, &p.path, value).map_err(|source| SweepError::Path {
             sweep: self.path.clone(),
             path: p.path.clone(),
-            source,
+            source: Box::new(source),
         })
     }
 

@@ -27,8 +27,8 @@ pub struct VariantRun {
     /// The variant's design (`None` when it could not be built, and for the base design,
     /// which is not written again).
     pub design: Option<Design>,
-    /// Its certified controller (`None` when the synthesis failed, and for the base design,
-    /// whose controller file is not touched).
+    /// Its certified controller (`None` when the synthesis or the certificate failed, and for
+    /// the base design, whose controller file is not touched).
     pub controller: Option<ControllerFile>,
 }
 
@@ -134,8 +134,7 @@ fn synthesise_and_run(
         Ok((metrics, monte_carlo)) => evaluation(plan, &file, certificate, &metrics, monte_carlo),
         Err(e) => fail(Stage::Simulation, error_chain(&e)),
     };
-    let controller = matches!(outcome, Outcome::Evaluated(_)).then_some(file);
-    (outcome, controller)
+    (outcome, Some(file))
 }
 
 /// The nominal run's metrics and, when the sweep asks for draws, their statistics (draw i
@@ -204,7 +203,7 @@ fn evaluation(
             )
         })
         .collect();
-    Outcome::Evaluated(Evaluation {
+    Outcome::Evaluated(Box::new(Evaluation {
         kind: kind.into(),
         gamma,
         gamma_opt,
@@ -215,7 +214,7 @@ fn evaluation(
         peak_torque_nm: m.peak_torque_nm,
         requirement_failures,
         monte_carlo,
-    })
+    }))
 }
 
 /// The relative slack of a certified norm over γ (as `synth` certifies it).

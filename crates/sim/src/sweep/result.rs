@@ -25,7 +25,7 @@ pub struct VariantResult {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Outcome {
     /// Synthesised, certified and run.
-    Evaluated(Evaluation),
+    Evaluated(Box<Evaluation>),
     /// Failed; the sweep goes on with the next variant.
     Failed(Failure),
 }
@@ -109,7 +109,7 @@ impl VariantResult {
     /// The evaluation, if the variant was evaluated.
     pub fn evaluation(&self) -> Option<&Evaluation> {
         match &self.outcome {
-            Outcome::Evaluated(e) => Some(e),
+            Outcome::Evaluated(e) => Some(e.as_ref()),
             Outcome::Failed(_) => None,
         }
     }
