@@ -173,10 +173,14 @@ where
     for (list, color) in [(&points.front, front_color), (&points.dominated, other_color)] {
         labels.extend(list.iter().map(|&(k, x, y)| (k.to_string(), pixel(x, y), color)));
     }
-    let anchors: Vec<(i32, i32)> = labels.iter().map(|l| l.1).collect();
+    // The markers labels must not cover: the base design's cross is larger than a circle.
+    let markers: Vec<((i32, i32), i32)> = labels
+        .iter()
+        .map(|l| (l.1, if l.2 == BLACK { CROSS_HALF } else { CIRCLE_HALF }))
+        .collect();
     let mut placed: Vec<Rect> = Vec::new();
     for (text, at, color) in &labels {
-        let rect = place_label(text, *at, &anchors, &placed);
+        let rect = place_label(text, *at, &markers, &placed);
         canvas.draw(&Text::new(
             text.clone(),
             (rect.0, rect.1),
@@ -190,13 +194,21 @@ where
 /// A label's box in pixels: left, top, right, bottom.
 type Rect = (i32, i32, i32, i32);
 
+/// Half the size of a circle marker and of the base design's cross (px), with a margin.
+const CIRCLE_HALF: i32 = 7;
+const CROSS_HALF: i32 = 11;
+
+/// The horizontal gap between two labels (px).
+const LABEL_GAP: i32 = 6;
+
 /// Label font size (px) and the width of one character in it.
 const LABEL_HEIGHT: i32 = 14;
 const CHAR_WIDTH: i32 = 8;
 
 /// The box for `text` next to the point `at`: the first of the positions around it (nearest
-/// first) that covers no point and no label placed before, else the one that overlaps least.
-fn place_label(text: &str, at: (i32, i32), points: &[(i32, i32)], placed: &[Rect]) -> Rect {
+/// first) that covers no marker (centre, half size) and no label placed before, else the one
+/// that overlaps least.
+fn place_label(text: &str, at: (i32, i32), markers: &[((i32, i32), i32)], placed: &[Rect]) -> Rect {
     let w = CHAR_WIDTH * text.chars().count() as i32;
     let h = LABEL_HEIGHT;
     let (x, y) = at;
@@ -220,11 +232,13 @@ fn place_label(text: &str, at: (i32, i32), points: &[(i32, i32)], placed: &[Rect
         dx * dy
     };
     let cost = |r: &Rect| {
-        let markers: i32 = points
+        let covered: i32 = markers
             .iter()
-            .map(|&(px, py)| overlap(r, &(px - 6, py - 6, px + 6, py + 6)))
+            .map(|&((px, py), half)| overlap(r, &(px - half, py - half, px + half, py + half)))
             .sum();
-        markers + placed.iter().map(|p| overlap(r, p)).sum::<i32>()
+        // Labels keep a gap between them, so that "7" and "9" never read as "79".
+        let gap = |p: &Rect| (p.0 - LABEL_GAP, p.1 - 2, p.2 + LABEL_GAP, p.3 + 2);
+        covered + placed.iter().map(|p| overlap(r, &gap(p))).sum::<i32>()
     };
     let candidates = offsets.map(|(dx, dy)| (x + dx, y + dy, x + dx + w, y + dy + h));
     candidates
