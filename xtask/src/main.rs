@@ -18,6 +18,7 @@ mod model;
 mod model_spatial;
 mod simulate;
 mod simulate_spatial;
+mod sweep;
 mod synth_cmd;
 
 /// A spinner showing the current step of a long synthesis, on a terminal only and not with
@@ -58,6 +59,9 @@ enum Command {
     /// Merge the shard files of a sharded Monte Carlo (`evaluate --shard K/M`) into the report
     /// and JSON a single run gives.
     Merge(campaign::MergeArgs),
+    /// The trade-off sweep: every variant of a design over a grid of weights, synthesised and
+    /// evaluated, with the Pareto front of RMS error against RMS torque.
+    Sweep(sweep::Args),
     /// The frequency-domain views of an H∞ controller file: σ plots, specification, margins.
     Analyze(analyze::Args),
     /// Run the H∞ synthesis on the COMPleib benchmark plants and judge every result.
@@ -77,6 +81,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => simulate::run(args),
         Command::Evaluate(args) => evaluate::run(args),
         Command::Merge(args) => campaign::merge(args),
+        Command::Sweep(args) => sweep::run(args),
         Command::Analyze(args) => analyze::run(args),
         Command::BenchHinf(args) => bench_hinf::run(args),
         Command::LpvCost(args) => lpv_cost::run(args),

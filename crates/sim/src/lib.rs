@@ -14,6 +14,7 @@
 //!   [`campaign`]: its Monte Carlo split into shards over machines, and their merge.
 //! * [`analysis`] — the frequency-domain views of an H∞ controller file (`xtask analyze`).
 //! * [`report`], [`plot`]: `reports/<run>/`.
+//! * [`sweep`] — the trade-off sweep over a design's weights (`xtask sweep`).
 
 #![warn(missing_docs)]
 
@@ -34,6 +35,7 @@ pub mod run;
 pub mod scenario;
 pub mod spatial;
 pub mod study;
+pub mod sweep;
 pub use ffsms::trajectory;
 
 pub use error::SimError;
