@@ -98,8 +98,14 @@ pub(crate) fn run_shard(
     Ok(())
 }
 
-/// Merges the shards in `args.dir` and writes the report into that directory.
+/// Merges the shards in `args.dir` (a Monte Carlo's or a sweep's, as the shard files say) and
+/// writes the report into that directory.
 pub fn merge(args: &MergeArgs) -> anyhow::Result<()> {
+    let first = campaign::file::first_shard_path(&args.dir)?;
+    if campaign::file::campaign_of(&first)? == campaign::Campaign::Sweep {
+        let shard: campaign::sweep::SweepShard = campaign::file::read_shard(&first)?;
+        return crate::sweep::merge(&args.dir, &shard.context.sweep, args.json, args.quiet);
+    }
     let spinner = crate::step_spinner(args.quiet);
     spinner.set_message(format!("merging the shards in {}", args.dir.display()));
     let study = merge_study(args);

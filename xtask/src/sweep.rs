@@ -31,6 +31,12 @@ pub struct Args {
     /// Evaluate the variants one after another instead of in parallel.
     #[arg(long)]
     pub(crate) sequential: bool,
+    /// Evaluate only shard K of M of the variants (k ≡ K mod M; shard 0 also the base design)
+    /// and write their files and `shard-K-of-M.json` into --out (shared by the shards; default
+    /// a new `<reports>/sweep-NNNN/`) for `cargo xtask merge`; `auto` and `auto/M` as for
+    /// `evaluate --shard`.
+    #[arg(long, value_name = "K/M|auto|auto/M")]
+    pub(crate) shard: Option<String>,
 }
 
 /// The progress bar over `total` designs: hidden with `--quiet` or when stderr is not a
@@ -57,6 +63,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         synth::pipeline::synthesize_design(design, &toolchain).map_err(|e| formats::error_chain(&e))
     };
     let count = plan.sweep.len();
+    if let Some(text) = &args.shard {
+        let spec = sim::campaign::ShardSpec::parse(text, &|name| std::env::var(name).ok())?;
+        return run_shard(&plan, spec, &synthesize, args);
+    }
     let bar = variant_bar(count as u64 + 1, args.quiet)?;
     let tick = || bar.inc(1);
     let base = sim::sweep::evaluate_base(&plan, &synthesize);
@@ -82,8 +92,97 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Destination::Exact(d) => format!("writing the sweep into {}", d.display()),
         Destination::Numbered(d) => format!("writing the sweep into {}", d.display()),
     })?;
-    let elapsed = start.elapsed().as_secs_f64();
+    print_sweep(
+        &plan,
+        &report,
+        &dir,
+        start.elapsed().as_secs_f64(),
+        args.json,
+        args.quiet,
+    )
+}
+
+/// Runs shard `spec` of the sweep and writes its variants' files and its shard file.
+fn run_shard(
+    plan: &SweepPlan,
+    spec: sim::campaign::ShardSpec,
+    synthesize: &sim::sweep::Synthesize<'_>,
+    args: &Args,
+) -> anyhow::Result<()> {
+    let variants = spec.indices(plan.sweep.len()).len() + usize::from(spec.index == 0);
+    let bar = variant_bar(variants as u64, args.quiet)?;
+    let tick = || bar.inc(1);
+    let outcome = sim::campaign::sweep::run_shard(
+        plan,
+        spec,
+        synthesize,
+        !args.sequential,
+        &crate::toolchain(),
+        &tick,
+    );
+    bar.finish_and_clear();
+    let (shard, runs) =
+        outcome.with_context(|| format!("running shard {spec} of {}", args.sweep.display()))?;
+    let fill = |dir: &std::path::Path| -> Result<(), sim::SimError> {
+        sim::sweep::output::write_variant_files(dir, &runs)?;
+        shard.write(dir)?;
+        Ok(())
+    };
+    let dir = match &args.out {
+        Some(dir) => fill(dir).map(|()| dir.clone()),
+        None => sim::report::write_numbered_dir(&args.reports, "sweep-", fill),
+    }
+    .context("writing the shard's files")?;
+    let path = dir.join(spec.file_name());
     if args.json {
+        let value = serde_json::json!({
+            "shard_file": path,
+            "shard": spec.to_string(),
+            "variants": shard.indices,
+            "configuration": shard.configuration,
+        });
+        println!("{}", serde_json::to_string_pretty(&value)?);
+    } else if !args.quiet {
+        println!(
+            "shard {spec}: {} of {} variants -> {}",
+            shard.indices.len(),
+            plan.sweep.len(),
+            path.display()
+        );
+    }
+    Ok(())
+}
+
+/// Merges the sweep shards in `dir`: the report, plot, results and Pareto designs a single
+/// `sweep` writes, into `dir`.
+pub(crate) fn merge(
+    dir: &std::path::Path,
+    sweep: &std::path::Path,
+    json: bool,
+    quiet: bool,
+) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let plan = SweepPlan::load(sweep)
+        .with_context(|| format!("reading the sweep {} the shards ran", sweep.display()))?;
+    let report = sim::campaign::sweep::merge(dir, &plan)
+        .with_context(|| format!("merging the shards in {}", dir.display()))?;
+    sim::sweep::output::write_report_files(dir, &plan, &report)
+        .with_context(|| format!("writing the report into {}", dir.display()))?;
+    print_sweep(&plan, &report, dir, start.elapsed().as_secs_f64(), json, quiet)
+}
+
+/// Prints a sweep's outcome: the JSON summary with `json`, otherwise (unless `quiet`) the
+/// table, the front, the base design's place, the failures and the report's path.
+fn print_sweep(
+    plan: &SweepPlan,
+    report: &sim::sweep::SweepReport,
+    dir: &std::path::Path,
+    elapsed: f64,
+    json: bool,
+    quiet: bool,
+) -> anyhow::Result<()> {
+    let count = plan.sweep.len();
+    if json {
         let value = serde_json::json!({
             "out_dir": dir,
             "sweep": plan.sweep.path,
@@ -98,7 +197,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "elapsed_s": elapsed,
         });
         println!("{}", serde_json::to_string_pretty(&value)?);
-    } else if !args.quiet {
+    } else if !quiet {
         println!("{}", report.table());
         println!("Pareto-optimal: {:?}", report.pareto);
         println!("{}\n", report.base_text());

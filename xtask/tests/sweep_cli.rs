@@ -265,3 +265,61 @@ fn a_design_the_scenario_cannot_run_fails_every_variant_at_simulation() {
     let variant = std::fs::read_to_string(dir.join("out/designs/example_sweep_1.ron")).unwrap();
     assert!(variant.contains("a: [[-1.0, 3.0], [0.0, -3.0]]"), "{variant}");
 }
+
+#[test]
+fn a_sweep_sharded_three_ways_merges_to_the_single_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    workspace(
+        dir,
+        r#"(path: "plant.weights.w_e.weight.gain", values: [300.0, 1000.0, 3000.0]), (path: "plant.weights.w_u.weight.pole", values: [20.0, 50.0])"#,
+    );
+    let single = json(&common::run(
+        &["sweep", "sweep.ron", "--out", "single", "--json", "--quiet"],
+        dir,
+    ));
+    for k in 0..3 {
+        let shard = format!("{k}/3");
+        let v = json(&common::run(
+            &[
+                "sweep",
+                "sweep.ron",
+                "--shard",
+                &shard,
+                "--out",
+                "shards",
+                "--json",
+                "--quiet",
+            ],
+            dir,
+        ));
+        assert_eq!(v["shard"], shard);
+    }
+    assert!(
+        dir.join("shards/controllers/mbpd_hinf_sweep_4.controller.ron")
+            .exists()
+    );
+    let merged = json(&common::run(&["merge", "shards", "--json", "--quiet"], dir));
+    for key in ["results", "pareto", "base", "base_position", "evaluated"] {
+        assert_eq!(merged[key], single[key], "{key}");
+    }
+    assert!(dir.join("shards/report.md").exists() && dir.join("shards/pareto.svg").exists());
+    let pareto = merged["pareto"].as_array().unwrap();
+    for k in pareto {
+        assert!(
+            dir.join(format!("shards/pareto/mbpd_hinf_sweep_{k}.ron"))
+                .exists()
+        );
+    }
+    std::fs::remove_file(dir.join("shards/shard-1-of-3.json")).unwrap();
+    let out = common::run(&["merge", "shards", "--quiet"], dir);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success() && err.contains("missing shard-1-of-3.json"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(dir.join("controllers/mbpd_hinf.controller.ron")).unwrap(),
+        BASE_CONTROLLER
+    );
+}

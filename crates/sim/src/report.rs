@@ -391,7 +391,7 @@ pub fn write_run_dir(
 }
 
 /// [`write_run_dir`] for directories named `<prefix>NNNN` (`run-`, `sweep-`).
-pub(crate) fn write_numbered_dir(
+pub fn write_numbered_dir(
     reports: &Path,
     prefix: &str,
     fill: impl FnOnce(&Path) -> Result<(), SimError>,

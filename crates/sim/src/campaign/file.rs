@@ -181,6 +181,26 @@ pub fn first_shard_path(dir: &Path) -> Result<PathBuf, CampaignError> {
         })
 }
 
+/// The campaign a shard file belongs to (read before its content's type is known).
+pub fn campaign_of(path: &Path) -> Result<Campaign, CampaignError> {
+    #[derive(Deserialize)]
+    struct Head {
+        campaign: Campaign,
+    }
+    let text = std::fs::read_to_string(path).map_err(|source| CampaignError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    serde_json::from_str::<Head>(&text)
+        .map(|h| h.campaign)
+        .map_err(|e| CampaignError::Parse {
+            path: path.to_path_buf(),
+            line: e.line(),
+            col: e.column(),
+            message: e.to_string(),
+        })
+}
+
 /// Reads every shard file of `dir` and checks that they are the shards of one `campaign`:
 /// the same configuration, toolchain, item count and shard count, and every index
 /// 0 … total − 1 exactly once.

@@ -7,10 +7,12 @@
 //! * [`shard`] — `--shard K/M | auto | auto/M`.
 //! * [`file`] — the shard file and the merge checks.
 //! * [`monte_carlo`] — the Monte Carlo campaign of the planar study.
+//! * [`sweep`] — the trade-off sweep's variants.
 
 pub mod file;
 pub mod monte_carlo;
 pub mod shard;
+pub mod sweep;
 
 use std::path::PathBuf;
 
