@@ -42,20 +42,28 @@ pub(crate) fn gamma_lmi(
     progress: Progress<'_>,
 ) -> Result<GammaLmi, LpvError> {
     progress(&format!("γ LMI problem: {} LMIs", 2 * parts.len() + 1));
+    let vertex_bound = vertex_bound(gamma_scale, gamma_vertex_max, options);
+    let start = confirmation_start(gamma_scale, gamma_vertex_max, options);
+    // Confirmation starts at `start` unless the minimised γ is above it: that first test
+    // runs beside the minimisation and is used when it applies.
+    let (minimised, early) = rayon::join(
+        || minimise(parts, options),
+        || start.map(|level| (level, centre(parts, level, &Coordinates::identity(), options))),
+    );
     let Minimised {
         gamma,
         lmi_count,
         solved,
-    } = minimise(parts, options)?;
+    } = minimised?;
     if !solved.report.status.is_solved() {
         return Err(infeasible(&solved.report, gamma_scale, gamma_vertex_max));
     }
-    // The vertex bound in scaled units (1 unless lpv.gamma_scale sets another γ₀): no level
-    // below it is feasible, so confirmation starts no lower than just above it.
-    let vertex_bound =
-        (options.vertex_lower_bound && gamma_vertex_max > 0.0).then(|| gamma_vertex_max / gamma_scale);
     let minimised = solved.scalar(gamma);
-    let (confirmed_level, confirmed) = confirm(parts, minimised, vertex_bound, gamma_scale, options)?;
+    let early = match early {
+        Some((level, test)) if minimised <= level => Some((level, test?)),
+        _ => None,
+    };
+    let (confirmed_level, confirmed) = confirm(parts, minimised, vertex_bound, gamma_scale, options, early)?;
     // Narrowing from the vertex bound, or from a level the LMI tests call infeasible.
     progress("narrowing γ by centring tests");
     let mut narrowing = Narrowing::new(parts, confirmed, gamma_scale, options);
@@ -74,6 +82,24 @@ pub(crate) fn gamma_lmi(
         lmi_count,
         report: solved.report,
     })
+}
+
+/// The vertex bound in scaled units (1 unless lpv.gamma_scale sets another γ₀), when it is
+/// used: no level below it is feasible.
+fn vertex_bound(gamma_scale: f64, gamma_vertex_max: f64, options: &LpvOptions) -> Option<f64> {
+    (options.vertex_lower_bound && gamma_vertex_max > 0.0).then(|| gamma_vertex_max / gamma_scale)
+}
+
+/// The level (scaled) where confirmation starts unless the minimised γ is above it: just
+/// above the vertex bound, when it is used. It is also γ_lmi whenever the test there
+/// confirms it (the narrowing then has nothing left to narrow), which lets the caller start
+/// the delivery's centring at this level's back-off before γ_lmi is known.
+pub(crate) fn confirmation_start(
+    gamma_scale: f64,
+    gamma_vertex_max: f64,
+    options: &LpvOptions,
+) -> Option<f64> {
+    vertex_bound(gamma_scale, gamma_vertex_max, options).map(|lower| lower * (1.0 + options.gamma_rel_tol))
 }
 
 /// The γ problem as solved.
@@ -143,14 +169,16 @@ fn infeasible(report: &SdpReport, gamma_scale: f64, gamma_vertex_max: f64) -> Lp
 }
 
 /// The minimised γ is feasible only to the solver's accuracy: confirms it (or, above the
-/// vertex bound, the smallest level tried above it) by the centring test. Returns the
-/// confirmed scaled level and its centre.
+/// vertex bound, the smallest level tried above it) by the centring test; `early` is a test
+/// already run at some level, used if that is the first level tried. Returns the confirmed
+/// scaled level and its centre.
 fn confirm(
     parts: &[Partition],
     minimised: f64,
     vertex_bound: Option<f64>,
     gamma_scale: f64,
     options: &LpvOptions,
+    mut early: Option<(f64, Centred)>,
 ) -> Result<(f64, Centred), LpvError> {
     let first_level = match vertex_bound {
         Some(lower) => minimised.max(lower * (1.0 + options.gamma_rel_tol)),
@@ -159,7 +187,10 @@ fn confirm(
     let mut level = first_level;
     let mut attempts = 0;
     loop {
-        let c = centre(parts, level, &Coordinates::identity(), options)?;
+        let c = match early.take() {
+            Some((tested, c)) if tested == level => c,
+            _ => centre(parts, level, &Coordinates::identity(), options)?,
+        };
         if c.margin > MARGIN_FLOOR {
             return Ok((level, c));
         }

@@ -7,7 +7,8 @@
 //! Steps:
 //! 1. **Scaling** ([`scaling`]; what makes the paper's badly scaled plants solvable): D12 and D21 are
 //!    normalised by SVD to `[0; I]` and `[0 I]` (the maps are common to all vertices since
-//!    D12, D21 are); each vertex's Riccati γ_opt is computed ([`crate::hinf`]), and their
+//!    D12, D21 are); each vertex's Riccati γ_opt is computed ([`crate::hinf`], the Riccati
+//!    route only: a vertex where it fails loses its bound, NaN), and their
 //!    maximum γ₀ — a lower bound of the polytopic γ — scales the performance channels,
 //!    `B1/√γ₀`, `C1/√γ₀`, `D11/γ₀`, so that the LMIs are solved for γ near 1.
 //! 2. **γ LMI problem** ([`gamma`]): minimise γ + ε (tr R + tr S) subject to the 2^(l+1) vertex LMIs
@@ -21,9 +22,14 @@
 //!    the plant's coordinates the solver then calls feasible levels infeasible. There R̃, S̃
 //!    are bounded relative to the last centre, not by β, so the narrowing decides the LMIs
 //!    with R and S free, as `hinfgs`'s γ_opt is defined; β serves the minimisation and
-//!    step 3.
+//!    step 3. With the vertex bound, the first level confirmation tries (just above the
+//!    bound, γ_b (1 + rel_tol)) is known before the minimisation: that test runs beside it
+//!    (rayon) and is kept when the minimised γ is not above that level; when it confirms,
+//!    γ_lmi is that level (the bisection has nothing to narrow).
 //! 3. **Centring** ([`centre`]): at γ = γ_lmi (1 + backoff), maximise the margin t in the plant's
 //!    coordinates, so that the controllers are built from an interior point of moderate size.
+//!    The centring at γ_b (1 + rel_tol)(1 + backoff) runs beside step 2 and is used when
+//!    γ_lmi comes out as γ_b (1 + rel_tol), the same problem solved earlier.
 //! 4. **Vertex controllers** from R, S through the common closed-loop Lyapunov matrix X_cl
 //!    ([`reconstruct`]).
 //! 5. **Certificate**, on the user's vertex plants: each closed loop stable, its H∞ norm by
@@ -130,20 +136,42 @@ fn synthesize_in_coordinates(
     options: &LpvOptions,
     progress: Progress<'_>,
 ) -> Result<PolytopicDesign, LpvError> {
-    let gamma_lmi = gamma::gamma_lmi(
-        parts,
-        scaling.gamma_scale,
-        scaling.gamma_vertex_max,
-        options,
-        progress,
-    )?;
+    // γ_lmi is the confirmation's start whenever the test there confirms it: the delivery's
+    // centring at that level's back-off runs beside the γ search and is used when it applies.
+    let start = gamma::confirmation_start(scaling.gamma_scale, scaling.gamma_vertex_max, options);
+    let (gamma_lmi, early) = rayon::join(
+        || {
+            gamma::gamma_lmi(
+                parts,
+                scaling.gamma_scale,
+                scaling.gamma_vertex_max,
+                options,
+                progress,
+            )
+        },
+        || {
+            start.map(|level| {
+                (
+                    level,
+                    centre(
+                        parts,
+                        backed_off(level, options, 0),
+                        &Coordinates::identity(),
+                        options,
+                    ),
+                )
+            })
+        },
+    );
+    let gamma_lmi = gamma_lmi?;
+    let mut early = early.and_then(|(level, centred)| (level == gamma_lmi.gamma_scaled).then_some(centred));
     let gamma_lmi_user = gamma_lmi.gamma_scaled * scaling.gamma_scale;
     let mut raise = 0;
     loop {
-        let factor = 1.0 + options.gamma_backoff * f64::from(1u32 << raise);
-        let gamma = gamma_lmi_user * factor;
+        let gamma_scaled = backed_off(gamma_lmi.gamma_scaled, options, raise);
+        let gamma = gamma_scaled * scaling.gamma_scale;
         progress(&format!("vertex controllers and certificates at γ = {gamma:.4e}"));
-        match deliver(plant, scaling, parts, gamma_lmi.gamma_scaled * factor, options) {
+        match deliver(plant, scaling, parts, gamma_scaled, options, early.take()) {
             Ok(delivered) => return Ok(design(delivered, gamma, gamma_lmi, scaling)),
             Err(_) if raise < options.max_raises => raise += 1,
             Err(source) => {
@@ -155,6 +183,11 @@ fn synthesize_in_coordinates(
             }
         }
     }
+}
+
+/// The scaled level γ_lmi (1 + back-off · 2^raise) of the delivery after `raise` raises.
+fn backed_off(gamma_lmi_scaled: f64, options: &LpvOptions, raise: u32) -> f64 {
+    gamma_lmi_scaled * (1.0 + options.gamma_backoff * f64::from(1u32 << raise))
 }
 
 /// The design delivered at γ with its certificate.
@@ -211,16 +244,21 @@ struct Delivered {
     interior: Interior,
 }
 
-/// Steps 3–5 at one scaled level γ_s (the user's γ is γ_s γ₀).
+/// Steps 3–5 at one scaled level γ_s (the user's γ is γ_s γ₀); `early`, when given, is the
+/// centring at γ_s already solved.
 fn deliver(
     plant: &PolytopicPlant,
     scaling: &Scaling,
     parts: &[Partition],
     gamma_scaled: f64,
     options: &LpvOptions,
+    early: Option<Result<centre::Centred, LpvError>>,
 ) -> Result<Delivered, LpvError> {
     let gamma = gamma_scaled * scaling.gamma_scale;
-    let centred = centre(parts, gamma_scaled, &Coordinates::identity(), options)?;
+    let centred = match early {
+        Some(centred) => centred?,
+        None => centre(parts, gamma_scaled, &Coordinates::identity(), options)?,
+    };
     if !(centred.margin > MARGIN_FLOOR) {
         return Err(LpvError::NotCentred {
             gamma,

@@ -7,8 +7,8 @@ use lti::interconnect::Partition;
 use rayon::prelude::*;
 
 use super::{LpvError, LpvOptions, PolytopicPlant, balance};
-use crate::hinf::HinfOptions;
 use crate::hinf::normalize::{Normalized, normalize};
+use crate::hinf::{HinfMethod, HinfOptions};
 
 /// The level, relative to the largest vertex γ_opt, of the Riccati solutions whose X∞, Y∞
 /// define the balancing transform (a little above γ_opt, where both exist and are moderate).
@@ -42,12 +42,17 @@ pub(super) fn scale(
         .enumerate()
         .map(|(vertex, p)| normalize(p).map_err(|source| LpvError::Vertex { vertex, source }))
         .collect::<Result<Vec<_>, _>>()?;
+    // The Riccati route only: where it fails the vertex just loses its bound, and the other
+    // routes' SDPs would cost more than the whole polytopic problem.
+    let riccati = HinfOptions {
+        method: HinfMethod::Riccati,
+        ..HinfOptions::default()
+    };
     let vertex_gamma_opt: Vec<f64> = plant
         .vertices
         .par_iter()
         .map(|p| {
-            crate::hinf::synthesize(p, plant.nmeas, plant.ncon, &HinfOptions::default())
-                .map_or(f64::NAN, |d| d.gamma_opt)
+            crate::hinf::synthesize(p, plant.nmeas, plant.ncon, &riccati).map_or(f64::NAN, |d| d.gamma_opt)
         })
         .collect();
     let gamma_vertex_max = vertex_gamma_opt
