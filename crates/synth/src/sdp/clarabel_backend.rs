@@ -79,8 +79,6 @@ impl Problem {
             presolve_enable: false,
             chordal_decomposition_enable: false,
             time_limit: settings.time_limit_s.unwrap_or(f64::INFINITY),
-            // The callers run independent SDPs side by side (rayon): one thread per solve.
-            max_threads: 1,
             ..DefaultSettings::default()
         };
         let mut solver = DefaultSolver::new(&p, &self.objective, &a, &b, &cones, clarabel_settings)

@@ -13,11 +13,6 @@
 //! unchanged and the diagonal entries the solver sees are of order 1. clarabel then
 //! equilibrates the whole problem (Ruiz) on top.
 //!
-//! **Factorisation.** clarabel (feature `faer-sparse`) factorises its KKT systems by its
-//! `auto` choice: faer's supernodal LDLᵀ where the PSD cones make dense blocks (every LMI
-//! here), QDLDL where the matrix stays sparse; one thread per solve, because the callers run
-//! independent SDPs side by side.
-//!
 //! **Report.** [`SdpReport`] gives the solver status, the iterations, the primal and dual
 //! residuals and costs, and the minimum eigenvalue of every LMI at the returned point,
 //! computed from the unscaled F(x) by our own symmetric eigen solver.
