@@ -1,5 +1,7 @@
-//! Halving the RK4 step changes the errors (and torques) by less than 1 % in the full
-//! scenario: uncertainty, noise, panel and slosh, for both laws.
+//! Halving the integration step changes the metrics by at most 1e-6 relative in the full
+//! scenario (uncertainty, noise, panel and slosh) for each of the study's controllers: the
+//! plant's integration error is far below anything the metrics resolve. The relative changes
+//! are printed (`--nocapture`).
 
 mod common;
 
@@ -7,10 +9,10 @@ use sim::metrics::Metrics;
 use sim::run::RunOptions;
 
 #[test]
-fn halving_the_step_changes_the_metrics_by_less_than_a_percent() {
+fn halving_the_step_changes_the_metrics_by_at_most_1e_6_relative() {
     let setup = common::setup();
     let step = setup.scenario.file.integrator.max_step_s;
-    for name in ["mbpd", "mbpd_hinf"] {
+    for name in ["mbpd", "mbpd_hinf", "lpv_hinf"] {
         let file = common::controller(name);
         let run = |max_step_s: f64| {
             let options = RunOptions {
@@ -23,19 +25,13 @@ fn halving_the_step_changes_the_metrics_by_less_than_a_percent() {
         for (what, x, y) in [
             ("rms error", a.rms_error_rad, b.rms_error_rad),
             ("max error", a.max_error_rad, b.max_error_rad),
-            (
-                "rms error j1",
-                a.rms_error_per_joint_rad[0],
-                b.rms_error_per_joint_rad[0],
-            ),
-            (
-                "rms error j2",
-                a.rms_error_per_joint_rad[1],
-                b.rms_error_per_joint_rad[1],
-            ),
             ("rms torque", a.rms_torque_nm, b.rms_torque_nm),
+            ("peak torque", a.peak_torque_nm, b.peak_torque_nm),
+            ("roughness", a.roughness_nm, b.roughness_nm),
         ] {
-            assert!(x > 0.0 && ((x - y) / x).abs() < 0.01, "{name} {what}: {x} vs {y}");
+            let change = ((x - y) / x).abs();
+            eprintln!("{name} {what}: {x:e} at h, {y:e} at h/2, relative change {change:.2e}");
+            assert!(x > 0.0 && change <= 1e-6, "{name} {what}: {x} vs {y}");
         }
     }
 }

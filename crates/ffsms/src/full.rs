@@ -202,22 +202,28 @@ impl FullModel {
         let mut m = Mass::zeros();
         let mut b = Coordinates::zeros();
         for body in &self.bodies {
-            let mut jac = SMatrix::<f64, 2, COORDINATES>::zeros();
-            jac[(0, 0)] = 1.0;
-            jac[(1, 1)] = 1.0;
+            // J = [I₂ turned arms] is zero beyond its first `cols` columns, so only that block of
+            // m J̃ᵀ J̃ and m J̃ᵀ a is formed (the same products in the same order as the full ones).
+            let cols = coordinate::THETA0 + body.frames;
+            let mut jac = [[1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0]];
             let mut accel = Vector2::zeros();
             let links = frames.rot.iter().zip(&body.arms).zip(phi_dot);
             for (j, ((rot, arm), rate)) in links.take(body.frames).enumerate() {
                 let w = rot * arm;
                 let turn = perp(&w);
                 for col in 0..=j {
-                    jac[(0, coordinate::THETA0 + col)] += turn.x;
-                    jac[(1, coordinate::THETA0 + col)] += turn.y;
+                    jac[0][coordinate::THETA0 + col] += turn.x;
+                    jac[1][coordinate::THETA0 + col] += turn.y;
                 }
                 accel -= rate * rate * w;
             }
-            m += body.mass * jac.transpose() * jac;
-            b += body.mass * jac.transpose() * accel;
+            for i in 0..cols {
+                let (ax, ay) = (body.mass * jac[0][i], body.mass * jac[1][i]);
+                for j in 0..cols {
+                    m[(i, j)] += ax * jac[0][j] + ay * jac[1][j];
+                }
+                b[i] += ax * accel.x + ay * accel.y;
+            }
             m.view_mut(
                 (coordinate::THETA0, coordinate::THETA0),
                 (body.frames, body.frames),
@@ -281,10 +287,7 @@ impl FullModel {
         let qd = self.active_rates(qd);
         let (m, b) = self.inertia_terms(q, &qd);
         let rhs = self.generalized_forces(q, &qd, tau) - b;
-        let chol = m
-            .cholesky()
-            .ok_or(ModelError::NotPositiveDefinite { which: "full" })?;
-        Ok(chol.solve(&rhs))
+        cholesky_solve(m, rhs).ok_or(ModelError::NotPositiveDefinite { which: "full" })
     }
 
     /// ẋ = [Q̇; Q̈] for joint torques τ (N m).
@@ -395,4 +398,45 @@ impl FullModel {
         let qd = self.active_rates(&x.fixed_rows::<COORDINATES>(COORDINATES).into_owned());
         (q, qd)
     }
+}
+
+/// x with M x = r for a symmetric positive-definite M from its lower triangle (M = L Lᵀ),
+/// `None` when a pivot is zero, negative or not a number. The same operations in the same
+/// order as nalgebra's `Cholesky::new` and `solve` (left-looking factorisation, forward then
+/// backward substitution), so the result is the same to the bit, without their run-time
+/// sized views.
+fn cholesky_solve(mut m: Mass, mut x: Coordinates) -> Option<Coordinates> {
+    const N: usize = COORDINATES;
+    for j in 0..N {
+        for k in 0..j {
+            let factor = -m[(j, k)];
+            for i in j..N {
+                m[(i, j)] += factor * m[(i, k)];
+            }
+        }
+        let diag = m[(j, j)];
+        if diag.is_nan() || diag <= 0.0 {
+            return None;
+        }
+        let root = diag.sqrt();
+        m[(j, j)] = root;
+        for i in j + 1..N {
+            m[(i, j)] /= root;
+        }
+    }
+    for i in 0..N {
+        let coeff = x[i] / m[(i, i)];
+        x[i] = coeff;
+        for r in i + 1..N {
+            x[r] += -coeff * m[(r, i)];
+        }
+    }
+    for i in (0..N).rev() {
+        let mut dot = 0.0;
+        for k in i + 1..N {
+            dot += m[(k, i)] * x[k];
+        }
+        x[i] = (x[i] - dot) / m[(i, i)];
+    }
+    Some(x)
 }
