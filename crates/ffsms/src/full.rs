@@ -287,7 +287,7 @@ impl FullModel {
         let qd = self.active_rates(qd);
         let (m, b) = self.inertia_terms(q, &qd);
         let rhs = self.generalized_forces(q, &qd, tau) - b;
-        cholesky_solve(m, rhs).ok_or(ModelError::NotPositiveDefinite { which: "full" })
+        ldl_solve(&m, &rhs).ok_or(ModelError::NotPositiveDefinite { which: "full" })
     }
 
     /// ẋ = [Q̇; Q̈] for joint torques τ (N m).
@@ -400,43 +400,49 @@ impl FullModel {
     }
 }
 
-/// x with M x = r for a symmetric positive-definite M from its lower triangle (M = L Lᵀ),
-/// `None` when a pivot is zero, negative or not a number. The same operations in the same
-/// order as nalgebra's `Cholesky::new` and `solve` (left-looking factorisation, forward then
-/// backward substitution), so the result is the same to the bit, without their run-time
-/// sized views.
-fn cholesky_solve(mut m: Mass, mut x: Coordinates) -> Option<Coordinates> {
+/// x with M x = r for a symmetric positive-definite M, from its lower triangle by M = L D Lᵀ
+/// (L unit lower triangular, D diagonal); `None` when a pivot is not positive (M is then not
+/// positive definite) or not a number. Fixed-size and with one division per pivot: the
+/// factorisation and both substitutions need no square root and no further division.
+fn ldl_solve(m: &Mass, r: &Coordinates) -> Option<Coordinates> {
     const N: usize = COORDINATES;
+    let mut l = [[0.0; N]; N];
+    let mut inv_d = [0.0; N];
+    let mut d = [0.0; N];
     for j in 0..N {
+        let mut w = [0.0; N];
+        let mut pivot = m[(j, j)];
         for k in 0..j {
-            let factor = -m[(j, k)];
-            for i in j..N {
-                m[(i, j)] += factor * m[(i, k)];
-            }
+            w[k] = l[j][k] * d[k];
+            pivot -= w[k] * l[j][k];
         }
-        let diag = m[(j, j)];
-        if diag.is_nan() || diag <= 0.0 {
+        if pivot.is_nan() || pivot <= 0.0 {
             return None;
         }
-        let root = diag.sqrt();
-        m[(j, j)] = root;
+        d[j] = pivot;
+        inv_d[j] = 1.0 / pivot;
         for i in j + 1..N {
-            m[(i, j)] /= root;
+            let mut v = m[(i, j)];
+            for k in 0..j {
+                v -= l[i][k] * w[k];
+            }
+            l[i][j] = v * inv_d[j];
         }
     }
+    let mut x = [0.0; N];
     for i in 0..N {
-        let coeff = x[i] / m[(i, i)];
-        x[i] = coeff;
-        for r in i + 1..N {
-            x[r] += -coeff * m[(r, i)];
+        let mut v = r[i];
+        for k in 0..i {
+            v -= l[i][k] * x[k];
         }
+        x[i] = v;
     }
     for i in (0..N).rev() {
-        let mut dot = 0.0;
+        let mut v = x[i] * inv_d[i];
         for k in i + 1..N {
-            dot += m[(k, i)] * x[k];
+            v -= l[k][i] * x[k];
         }
-        x[i] = (x[i] - dot) / m[(i, i)];
+        x[i] = v;
     }
-    Some(x)
+    Some(Coordinates::from(x))
 }

@@ -236,6 +236,38 @@ fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
     b.iter().all(|v| v.is_finite())
 }
 
+/// Entries blended at once by [`blend`], held in registers while the vertices are added.
+const BLEND_BLOCK: usize = 8;
+
+/// `out = Σ_k a_k M_k` over the vertices with a non-zero weight a_k, summed in vertex order
+/// (36). Blocks of [`BLEND_BLOCK`] entries are summed over all vertices before they are
+/// stored, so `out` is written once instead of once per vertex.
+fn blend(out: &mut [f64], vertices: &[DMatrix<f64>], weights: &[f64]) {
+    let whole = out.len() - out.len() % BLEND_BLOCK;
+    let (blocks, rest) = out.split_at_mut(whole);
+    for (b, chunk) in blocks.chunks_exact_mut(BLEND_BLOCK).enumerate() {
+        let start = b * BLEND_BLOCK;
+        let mut acc = [0.0; BLEND_BLOCK];
+        for (vertex, &a) in vertices.iter().zip(weights) {
+            if a != 0.0 {
+                let v = &vertex.as_slice()[start..start + BLEND_BLOCK];
+                for (s, x) in acc.iter_mut().zip(v) {
+                    *s += a * x;
+                }
+            }
+        }
+        chunk.copy_from_slice(&acc);
+    }
+    for (i, entry) in rest.iter_mut().enumerate() {
+        *entry = 0.0;
+        for (vertex, &a) in vertices.iter().zip(weights) {
+            if a != 0.0 {
+                *entry += a * vertex.as_slice()[whole + i];
+            }
+        }
+    }
+}
+
 /// The LPV/H∞ law (34)–(39).
 ///
 /// With x = [q; q̇], x_d = [q_d; q̇_d] and the error `y = e = x_d − x`, the vertex controllers
@@ -389,14 +421,7 @@ impl ControlLaw for LpvHinfLaw {
 
         let (n, dt) = (self.order, self.dt);
         self.state_input.rows_mut(n, INPUTS).copy_from(&(x_d - x));
-        self.blended.fill(0.0);
-        for (vertex, &a) in self.stacked.iter().zip(&self.weights) {
-            if a != 0.0 {
-                for (b, v) in self.blended.as_mut_slice().iter_mut().zip(vertex.as_slice()) {
-                    *b += a * v;
-                }
-            }
-        }
+        blend(self.blended.as_mut_slice(), &self.stacked, &self.weights);
         // u_K = C(ρ) x_c + D(ρ) e from the current state.
         self.output
             .gemv(1.0, &self.blended.rows(n, JOINTS), &self.state_input, 0.0);
