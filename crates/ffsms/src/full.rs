@@ -202,22 +202,28 @@ impl FullModel {
         let mut m = Mass::zeros();
         let mut b = Coordinates::zeros();
         for body in &self.bodies {
-            let mut jac = SMatrix::<f64, 2, COORDINATES>::zeros();
-            jac[(0, 0)] = 1.0;
-            jac[(1, 1)] = 1.0;
+            // J = [I₂ turned arms] is zero beyond its first `cols` columns, so only that block of
+            // m J̃ᵀ J̃ and m J̃ᵀ a is formed (the same products in the same order as the full ones).
+            let cols = coordinate::THETA0 + body.frames;
+            let mut jac = [[1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0]];
             let mut accel = Vector2::zeros();
             let links = frames.rot.iter().zip(&body.arms).zip(phi_dot);
             for (j, ((rot, arm), rate)) in links.take(body.frames).enumerate() {
                 let w = rot * arm;
                 let turn = perp(&w);
                 for col in 0..=j {
-                    jac[(0, coordinate::THETA0 + col)] += turn.x;
-                    jac[(1, coordinate::THETA0 + col)] += turn.y;
+                    jac[0][coordinate::THETA0 + col] += turn.x;
+                    jac[1][coordinate::THETA0 + col] += turn.y;
                 }
                 accel -= rate * rate * w;
             }
-            m += body.mass * jac.transpose() * jac;
-            b += body.mass * jac.transpose() * accel;
+            for i in 0..cols {
+                let (ax, ay) = (body.mass * jac[0][i], body.mass * jac[1][i]);
+                for j in 0..cols {
+                    m[(i, j)] += ax * jac[0][j] + ay * jac[1][j];
+                }
+                b[i] += ax * accel.x + ay * accel.y;
+            }
             m.view_mut(
                 (coordinate::THETA0, coordinate::THETA0),
                 (body.frames, body.frames),
@@ -281,10 +287,7 @@ impl FullModel {
         let qd = self.active_rates(qd);
         let (m, b) = self.inertia_terms(q, &qd);
         let rhs = self.generalized_forces(q, &qd, tau) - b;
-        let chol = m
-            .cholesky()
-            .ok_or(ModelError::NotPositiveDefinite { which: "full" })?;
-        Ok(chol.solve(&rhs))
+        ldl_solve(&m, &rhs).ok_or(ModelError::NotPositiveDefinite { which: "full" })
     }
 
     /// ẋ = [Q̇; Q̈] for joint torques τ (N m).
@@ -395,4 +398,51 @@ impl FullModel {
         let qd = self.active_rates(&x.fixed_rows::<COORDINATES>(COORDINATES).into_owned());
         (q, qd)
     }
+}
+
+/// x with M x = r for a symmetric positive-definite M, from its lower triangle by M = L D Lᵀ
+/// (L unit lower triangular, D diagonal); `None` when a pivot is not positive (M is then not
+/// positive definite) or not a number. Fixed-size and with one division per pivot: the
+/// factorisation and both substitutions need no square root and no further division.
+fn ldl_solve(m: &Mass, r: &Coordinates) -> Option<Coordinates> {
+    const N: usize = COORDINATES;
+    let mut l = [[0.0; N]; N];
+    let mut inv_d = [0.0; N];
+    let mut d = [0.0; N];
+    for j in 0..N {
+        let mut w = [0.0; N];
+        let mut pivot = m[(j, j)];
+        for k in 0..j {
+            w[k] = l[j][k] * d[k];
+            pivot -= w[k] * l[j][k];
+        }
+        if pivot.is_nan() || pivot <= 0.0 {
+            return None;
+        }
+        d[j] = pivot;
+        inv_d[j] = 1.0 / pivot;
+        for i in j + 1..N {
+            let mut v = m[(i, j)];
+            for k in 0..j {
+                v -= l[i][k] * w[k];
+            }
+            l[i][j] = v * inv_d[j];
+        }
+    }
+    let mut x = [0.0; N];
+    for i in 0..N {
+        let mut v = r[i];
+        for k in 0..i {
+            v -= l[i][k] * x[k];
+        }
+        x[i] = v;
+    }
+    for i in (0..N).rev() {
+        let mut v = x[i] * inv_d[i];
+        for k in i + 1..N {
+            v -= l[k][i] * x[k];
+        }
+        x[i] = v;
+    }
+    Some(Coordinates::from(x))
 }
