@@ -1,5 +1,6 @@
-//! `cargo xtask sweep SWEEP.ron [--out DIR] [--reports DIR] [--json] [--quiet] [--sequential]`:
-//! the trade-off sweep over a design's weights (`sim::sweep`).
+//! `cargo xtask sweep SWEEP.ron [--out DIR] [--reports DIR] [--json] [--quiet] [--sequential]
+//! [--shard K/M]`: the trade-off sweep over a design's weights (`sim::sweep`), whole or one
+//! shard of it (merged by `cargo xtask merge`).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -162,13 +163,27 @@ pub(crate) fn merge(
     quiet: bool,
 ) -> anyhow::Result<()> {
     let start = Instant::now();
+    let spinner = crate::step_spinner(quiet);
+    spinner.set_message(format!("merging the sweep shards in {}", dir.display()));
+    let merged = merge_report(dir, sweep);
+    spinner.finish_and_clear();
+    let (plan, report) = merged?;
+    print_sweep(&plan, &report, dir, start.elapsed().as_secs_f64(), json, quiet)
+}
+
+/// The sweep `sweep` the shards in `dir` ran, and its report merged from them, written into
+/// `dir`.
+fn merge_report(
+    dir: &std::path::Path,
+    sweep: &std::path::Path,
+) -> anyhow::Result<(SweepPlan, sim::sweep::SweepReport)> {
     let plan = SweepPlan::load(sweep)
         .with_context(|| format!("reading the sweep {} the shards ran", sweep.display()))?;
     let report = sim::campaign::sweep::merge(dir, &plan)
         .with_context(|| format!("merging the shards in {}", dir.display()))?;
     sim::sweep::output::write_report_files(dir, &plan, &report)
         .with_context(|| format!("writing the report into {}", dir.display()))?;
-    print_sweep(&plan, &report, dir, start.elapsed().as_secs_f64(), json, quiet)
+    Ok((plan, report))
 }
 
 /// Prints a sweep's outcome: the JSON summary with `json`, otherwise (unless `quiet`) the
