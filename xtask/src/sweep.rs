@@ -76,15 +76,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let runs = sim::sweep::evaluate_variants(&plan, &ks, &synthesize, !args.sequential, &tick)
         .with_context(|| format!("evaluating the variants of {}", args.sweep.display()))?;
     bar.finish_and_clear();
-    let parameters = plan
-        .sweep
-        .file
-        .parameters
-        .iter()
-        .map(|p| p.path.clone())
-        .collect();
     let results = runs.iter().map(|r| r.result.clone()).collect();
-    let report = sim::sweep::report(parameters, base.result, results).context("the sweep's report")?;
+    let report =
+        sim::sweep::report(plan.parameter_paths(), base.result, results).context("the sweep's report")?;
     let destination = match &args.out {
         Some(dir) => Destination::Exact(dir.clone()),
         None => Destination::Numbered(args.reports.clone()),

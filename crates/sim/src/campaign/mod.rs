@@ -14,12 +14,53 @@ pub mod monte_carlo;
 pub mod shard;
 pub mod sweep;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use sha2::{Digest, Sha256};
 use thiserror::Error;
+
+use crate::SimError;
 
 pub use file::{Campaign, MergedShards, SHARD_FORMAT, ShardFile, merge_shards};
 pub use shard::ShardSpec;
+
+/// The hash behind a campaign's configuration: a tag, then files (each with its length) and
+/// values, as `sha256:<hex>` at the end.
+pub(crate) struct ConfigurationHash(Sha256);
+
+impl ConfigurationHash {
+    /// A hash of the campaign `tag` (`ffsms-monte-carlo/1`, `ffsms-sweep/1`).
+    pub(crate) fn new(tag: &str) -> Self {
+        let mut hasher = Sha256::new();
+        hasher.update(tag.as_bytes());
+        hasher.update(b"\0");
+        Self(hasher)
+    }
+
+    /// Adds the content of the file `path`.
+    pub(crate) fn file(&mut self, path: &Path) -> Result<(), SimError> {
+        let bytes = std::fs::read(path).map_err(crate::error::io(path))?;
+        self.0.update((bytes.len() as u64).to_le_bytes());
+        self.0.update(&bytes);
+        Ok(())
+    }
+
+    /// Adds `text` (ended by a NUL, so that neighbours cannot run together).
+    pub(crate) fn text(&mut self, text: &str) {
+        self.0.update(text.as_bytes());
+        self.0.update(b"\0");
+    }
+
+    /// Adds a count.
+    pub(crate) fn count(&mut self, n: usize) {
+        self.0.update((n as u64).to_le_bytes());
+    }
+
+    /// `sha256:<hex>`.
+    pub(crate) fn finish(self) -> String {
+        format!("sha256:{:x}", self.0.finalize())
+    }
+}
 
 /// Why shards cannot be run or merged.
 #[derive(Debug, Error)]

@@ -7,11 +7,9 @@ use std::path::{Path, PathBuf};
 
 use formats::Toolchain;
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
-use super::{Campaign, CampaignError, ShardFile, ShardSpec, merge_shards};
+use super::{Campaign, CampaignError, ConfigurationHash, ShardFile, ShardSpec, merge_shards};
 use crate::SimError;
-use crate::error::io;
 use crate::metrics::Metrics;
 use crate::monte_carlo::DrawMetrics;
 use crate::run::{RunOptions, Setup};
@@ -50,25 +48,17 @@ pub fn configuration(
     controllers: &[StudyController],
     draws: usize,
 ) -> Result<String, SimError> {
-    let mut hasher = Sha256::new();
-    let add_file = |hasher: &mut Sha256, path: &Path| -> Result<(), SimError> {
-        let bytes = std::fs::read(path).map_err(io(path))?;
-        hasher.update((bytes.len() as u64).to_le_bytes());
-        hasher.update(&bytes);
-        Ok(())
-    };
-    hasher.update(b"ffsms-monte-carlo/1\0");
+    let mut hash = ConfigurationHash::new("ffsms-monte-carlo/1");
     let scenario = &setup.scenario;
-    add_file(&mut hasher, &scenario.path)?;
-    add_file(&mut hasher, &scenario.resolve(&scenario.file.plant))?;
+    hash.file(&scenario.path)?;
+    hash.file(&scenario.resolve(&scenario.file.plant))?;
     for c in controllers {
-        hasher.update(c.name.as_bytes());
-        hasher.update(b"\0");
-        hasher.update(c.design.hash()?.as_bytes());
-        add_file(&mut hasher, &c.controller_path)?;
+        hash.text(&c.name);
+        hash.text(&c.design.hash()?);
+        hash.file(&c.controller_path)?;
     }
-    hasher.update((draws as u64).to_le_bytes());
-    Ok(format!("sha256:{:x}", hasher.finalize()))
+    hash.count(draws);
+    Ok(hash.finish())
 }
 
 /// Runs shard `spec` of a campaign of `draws` draws of every controller: the draws it owns, in

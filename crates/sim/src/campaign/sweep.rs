@@ -7,11 +7,9 @@ use std::path::{Path, PathBuf};
 
 use formats::Toolchain;
 use serde::{Deserialize, Serialize};
-use sha2::{Digest, Sha256};
 
-use super::{Campaign, CampaignError, ShardFile, ShardSpec, merge_shards};
+use super::{Campaign, CampaignError, ConfigurationHash, ShardFile, ShardSpec, merge_shards};
 use crate::SimError;
-use crate::error::io;
 use crate::sweep::{SweepPlan, SweepReport, Synthesize, VariantResult, VariantRun};
 
 /// The per-shard part of a sweep shard file.
@@ -30,21 +28,14 @@ pub type SweepShard = ShardFile<SweepContext, VariantResult>;
 /// (its text and the files it names), the scenario file and the plant file it names, and the
 /// number of variants.
 pub fn configuration(plan: &SweepPlan) -> Result<String, SimError> {
-    let mut hasher = Sha256::new();
-    let add_file = |hasher: &mut Sha256, path: &Path| -> Result<(), SimError> {
-        let bytes = std::fs::read(path).map_err(io(path))?;
-        hasher.update((bytes.len() as u64).to_le_bytes());
-        hasher.update(&bytes);
-        Ok(())
-    };
-    hasher.update(b"ffsms-sweep/1\0");
-    add_file(&mut hasher, &plan.sweep.path)?;
-    hasher.update(plan.sweep.base.hash()?.as_bytes());
+    let mut hash = ConfigurationHash::new("ffsms-sweep/1");
+    hash.file(&plan.sweep.path)?;
+    hash.text(&plan.sweep.base.hash()?);
     let scenario = &plan.setup.scenario;
-    add_file(&mut hasher, &scenario.path)?;
-    add_file(&mut hasher, &scenario.resolve(&scenario.file.plant))?;
-    hasher.update((plan.sweep.len() as u64).to_le_bytes());
-    Ok(format!("sha256:{:x}", hasher.finalize()))
+    hash.file(&scenario.path)?;
+    hash.file(&scenario.resolve(&scenario.file.plant))?;
+    hash.count(plan.sweep.len());
+    Ok(hash.finish())
 }
 
 /// Runs shard `spec` of the sweep `plan`: its variants (in parallel when `parallel`), calling

@@ -62,4 +62,14 @@ impl SweepPlan {
         let setup = Setup::new(scenario)?;
         Ok(Self { sweep, setup })
     }
+
+    /// The swept parameters' paths, in the sweep file's order (the report's columns).
+    pub fn parameter_paths(&self) -> Vec<String> {
+        self.sweep
+            .file
+            .parameters
+            .iter()
+            .map(|p| p.path.clone())
+            .collect()
+    }
 }
