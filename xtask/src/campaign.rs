@@ -29,10 +29,14 @@ pub struct MergeArgs {
     pub(crate) quiet: bool,
 }
 
-/// The shard `text` (`K/M`, `auto`, `auto/M`, the environment read for `auto`) of a
-/// campaign of `draws` draws, checked before anything runs.
+/// The shard `text` (`K/M`, `auto`, `auto/M`), the process's environment read for `auto`.
+pub(crate) fn parse_shard(text: &str) -> anyhow::Result<ShardSpec> {
+    Ok(ShardSpec::parse(text, &|name| std::env::var(name).ok())?)
+}
+
+/// The shard `text` of a campaign of `draws` draws, checked before anything runs.
 pub(crate) fn shard_spec(text: &str, draws: usize) -> anyhow::Result<ShardSpec> {
-    let spec = ShardSpec::parse(text, &|name| std::env::var(name).ok())?;
+    let spec = parse_shard(text)?;
     if draws == 0 {
         anyhow::bail!(
             "--shard {text}: a shard runs Monte Carlo draws; give their number with --monte-carlo N (N ≥ 1)"
@@ -108,7 +112,7 @@ pub fn merge(args: &MergeArgs) -> anyhow::Result<()> {
     }
     let spinner = crate::step_spinner(args.quiet);
     spinner.set_message(format!("merging the shards in {}", args.dir.display()));
-    let study = merge_study(args);
+    let study = merge_study(args, &first);
     spinner.finish_and_clear();
     let study = study?;
     report::write_text(&study, &args.dir)
@@ -121,9 +125,10 @@ pub fn merge(args: &MergeArgs) -> anyhow::Result<()> {
     print_study(&study, &args.dir, draws, args.json, args.quiet)
 }
 
-fn merge_study(args: &MergeArgs) -> anyhow::Result<sim::study::Study> {
-    let first = campaign::file::first_shard_path(&args.dir)?;
-    let context: campaign::monte_carlo::MonteCarloShard = campaign::file::read_shard(&first)?;
+/// The study merged from the Monte Carlo shards in `args.dir`, on the scenario the shard file
+/// `first` names.
+fn merge_study(args: &MergeArgs, first: &Path) -> anyhow::Result<sim::study::Study> {
+    let context: campaign::monte_carlo::MonteCarloShard = campaign::file::read_shard(first)?;
     let scenario_path = &context.context.scenario;
     let scenario = Scenario::load(scenario_path)
         .with_context(|| format!("reading the scenario {} the shards ran", scenario_path.display()))?;

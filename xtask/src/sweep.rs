@@ -65,7 +65,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     let count = plan.sweep.len();
     if let Some(text) = &args.shard {
-        let spec = sim::campaign::ShardSpec::parse(text, &|name| std::env::var(name).ok())?;
+        let spec = crate::campaign::parse_shard(text)?;
         return run_shard(&plan, spec, &synthesize, args);
     }
     let bar = variant_bar(count as u64 + 1, args.quiet)?;

@@ -62,7 +62,7 @@ pub fn configuration(
 }
 
 /// Runs shard `spec` of a campaign of `draws` draws of every controller: the draws it owns, in
-/// parallel, calling `progress` after each run, and on shard 0 first the nominal runs (one
+/// parallel, calling `progress` after each run, and on shard 0 then the nominal runs (one
 /// after the other, so that their step times are not disturbed).
 pub fn run_shard(
     setup: Setup,
