@@ -177,8 +177,10 @@ fn print_summary(file: &ControllerFile) {
             p.gamma, c.gamma_lmi, c.gamma_vertex_max
         );
         println!(
-            "LMIs         {} (2^(l+1) + 1), solver {:?} in {} iterations; centring {:?}",
-            c.lmi_count, c.gamma_problem.status, c.gamma_problem.iterations, c.centring_problem.status
+            "LMIs         {} (2^(l+1) + 1); γ problem {}; centring {:?}",
+            c.lmi_count,
+            c.gamma_problem_summary(),
+            c.centring_problem.status
         );
         println!(
             "vertices     {}, controller order {}; X_cl condition {:.3e}",

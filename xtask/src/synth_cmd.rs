@@ -126,11 +126,10 @@ fn print_polytopic(p: &PolytopicController) {
         p.gamma / c.gamma_lmi - 1.0
     );
     println!(
-        "LMIs         {} (2^(l+1) + 1) over {} vertices; solver {:?} in {} iterations",
+        "LMIs         {} (2^(l+1) + 1) over {} vertices; γ problem {}",
         c.lmi_count,
         p.vertices.len(),
-        c.gamma_problem.status,
-        c.gamma_problem.iterations
+        c.gamma_problem_summary()
     );
     let worst = c
         .vertices

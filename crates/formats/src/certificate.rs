@@ -187,8 +187,10 @@ pub struct PolytopicCertificate {
     pub gamma_scale: f64,
     /// Number of LMIs in the γ problem, 2^(l+1) + 1 (plus the two bounds on R and S).
     pub lmi_count: usize,
-    /// The γ LMI problem as solved.
-    pub gamma_problem: SdpReport,
+    /// The γ LMI problem as solved; absent when it was not needed: the centring test just
+    /// above the largest vertex Riccati γ_opt (a lower bound) confirmed that level as γ_lmi.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gamma_problem: Option<SdpReport>,
     /// The centring problem at the delivered γ.
     pub centring_problem: SdpReport,
     /// Condition number of the common X_cl.
@@ -211,6 +213,19 @@ pub struct PolytopicCertificate {
     /// The interior points where the H∞-norm or bounded-real check could not be completed
     /// in double precision, and why (stability and the X_cl LMI hold at them all).
     pub interior_undecided: Vec<UndecidedPoint>,
+}
+
+impl PolytopicCertificate {
+    /// How γ_lmi was found, in words: the γ problem's status and iterations, or that it was
+    /// not needed.
+    pub fn gamma_problem_summary(&self) -> String {
+        match &self.gamma_problem {
+            Some(r) => format!("{:?} in {} iterations", r.status, r.iterations),
+            None => {
+                "not needed: the centring test just above the largest vertex γ_opt confirmed γ_lmi".into()
+            }
+        }
+    }
 }
 
 /// A seeded interior point where a check could not be completed in double precision.

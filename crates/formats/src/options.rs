@@ -90,7 +90,9 @@ pub struct LpvOptions {
     /// β of the bounds R ⪯ β I, S ⪯ β I, in the scaled problem (default 1e8).
     pub variable_bound: f64,
     /// Bound on the spectral norm of the vertex controllers' changed variables
-    /// `[Â B̂; Ĉ D̂]` in the scaled problem, per unit of (1 + ‖R‖_F)(1 + ‖S‖_F) (default 1e4).
+    /// `[Â B̂; Ĉ D̂]` in the scaled problem, per unit of (1 + ‖R‖_F)(1 + ‖S‖_F) (default 1e4),
+    /// in the SDP that builds a vertex controller when the central solution in closed form
+    /// fails in double precision.
     pub controller_bound: f64,
     /// Random interior points of the polytope at which blended closed loops are checked
     /// (default 64).

@@ -222,8 +222,8 @@ fn lpv_text(study: &Study, facts: &[DesignFacts]) -> String {
         s.push_str(&format!(
             "\n## LPV/H∞ ({}): PSM and LMIs\n\n- PSM on ρ(x) of (48) along the desired trajectory, {} samples, \
              normalised by {:?}: singular values {}.\n- Kept m = {} directions; relative reconstruction error \
-             {:.3e}; θ box from the data with a {} margin: 2^{} = {} vertices.\n- {} LMIs (2^(m+1) + 1) solved \
-             ({:?}, {} iterations); γ = {:.6e} (LMI optimum {:.6e}; largest vertex Riccati γ_opt {:.6e}).\n\
+             {:.3e}; θ box from the data with a {} margin: 2^{} = {} vertices.\n- {} LMIs (2^(m+1) + 1); γ problem \
+             {}; γ = {:.6e} (LMI optimum {:.6e}; largest vertex Riccati γ_opt {:.6e}).\n\
              - Weights of `{}`: {} (the paper's (49): {PAPER_WEIGHTS_49}).\n\
              - On board, the vertex controllers are blended in continuous time (36) and the blend is \
              discretised by backward Euler at every sample: blending separately discretised vertex \
@@ -239,8 +239,7 @@ fn lpv_text(study: &Study, facts: &[DesignFacts]) -> String {
             psm.order,
             l.polytopic.vertices.len(),
             c.lmi_count,
-            c.gamma_problem.status,
-            c.gamma_problem.iterations,
+            c.gamma_problem_summary(),
             l.polytopic.gamma,
             c.gamma_lmi,
             c.gamma_vertex_max,

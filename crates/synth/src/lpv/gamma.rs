@@ -1,4 +1,5 @@
-//! Step 2, the γ search: the γ LMI problem minimised, its γ confirmed by a centring test,
+//! Step 2, the γ search: the centring test just above the vertex bound, which settles γ_lmi
+//! when it holds; otherwise the γ LMI problem minimised, its γ confirmed by a centring test,
 //! then narrowed by bisection on centring tests, each posed in the coordinates of the last
 //! feasible centre.
 
@@ -27,8 +28,9 @@ pub(crate) struct GammaLmi {
     pub infeasible_scaled: Option<f64>,
     /// Number of LMIs of the γ problem, 2^(l+1) + 1 (without the bounds on R and S).
     pub lmi_count: usize,
-    /// The γ problem as solved.
-    pub report: SdpReport,
+    /// The γ problem as solved; `None` when the test just above the vertex bound confirmed
+    /// that level, so that the minimisation was not needed.
+    pub report: Option<SdpReport>,
 }
 
 /// Step 2 of the module documentation of [`super`] on the scaled vertex plants `parts`,
@@ -41,29 +43,35 @@ pub(crate) fn gamma_lmi(
     options: &LpvOptions,
     progress: Progress<'_>,
 ) -> Result<GammaLmi, LpvError> {
-    progress(&format!("γ LMI problem: {} LMIs", 2 * parts.len() + 1));
+    let lmi_count = 2 * parts.len() + 1;
     let vertex_bound = vertex_bound(gamma_scale, gamma_vertex_max, options);
-    let start = confirmation_start(gamma_scale, gamma_vertex_max, options);
-    // Confirmation starts at `start` unless the minimised γ is above it: that first test
-    // runs beside the minimisation and is used when it applies.
-    let (minimised, early) = rayon::join(
-        || minimise(parts, options),
-        || start.map(|level| (level, centre(parts, level, &Coordinates::identity(), options))),
-    );
-    let Minimised {
-        gamma,
-        lmi_count,
-        solved,
-    } = minimised?;
-    if !solved.report.status.is_solved() {
-        return Err(infeasible(&solved.report, gamma_scale, gamma_vertex_max));
-    }
-    let minimised = solved.scalar(gamma);
-    let early = match early {
-        Some((level, test)) if minimised <= level => Some((level, test?)),
-        _ => None,
+    // Confirmation starts just above the vertex bound unless the minimised γ is above it.
+    // When the test there holds, no lower level is feasible (the bound) and the minimisation
+    // could only have found a γ at or below it: it is not solved.
+    let early = match confirmation_start(gamma_scale, gamma_vertex_max, options) {
+        Some(level) => {
+            progress("γ: the centring test just above the vertex bound");
+            Some((level, centre(parts, level, &Coordinates::identity(), options)?))
+        }
+        None => None,
     };
-    let (confirmed_level, confirmed) = confirm(parts, minimised, vertex_bound, gamma_scale, options, early)?;
+    let (first_level, minimised, report) = match early {
+        Some((level, ref test)) if test.margin > MARGIN_FLOOR => (level, None, None),
+        _ => {
+            progress(&format!("γ LMI problem: {lmi_count} LMIs"));
+            let Minimised { gamma, solved, .. } = minimise(parts, options)?;
+            if !solved.report.status.is_solved() {
+                return Err(infeasible(&solved.report, gamma_scale, gamma_vertex_max));
+            }
+            let minimised = solved.scalar(gamma);
+            let first_level = match vertex_bound {
+                Some(lower) => minimised.max(lower * (1.0 + options.gamma_rel_tol)),
+                None => minimised,
+            };
+            (first_level, Some(minimised), Some(solved.report))
+        }
+    };
+    let (confirmed_level, confirmed) = confirm(parts, first_level, minimised, gamma_scale, options, early)?;
     // Narrowing from the vertex bound, or from a level the LMI tests call infeasible.
     progress("narrowing γ by centring tests");
     let mut narrowing = Narrowing::new(parts, confirmed, gamma_scale, options);
@@ -80,7 +88,7 @@ pub(crate) fn gamma_lmi(
         gamma_scaled,
         infeasible_scaled: vertex_bound.is_none().then_some(infeasible),
         lmi_count,
-        report: solved.report,
+        report,
     })
 }
 
@@ -168,22 +176,19 @@ fn infeasible(report: &SdpReport, gamma_scale: f64, gamma_vertex_max: f64) -> Lp
     }
 }
 
-/// The minimised γ is feasible only to the solver's accuracy: confirms it (or, above the
-/// vertex bound, the smallest level tried above it) by the centring test; `early` is a test
-/// already run at some level, used if that is the first level tried. Returns the confirmed
-/// scaled level and its centre.
+/// The minimised γ is feasible only to the solver's accuracy: confirms `first_level` (the
+/// minimised γ, or the smallest level above the vertex bound when that is higher) or, failing
+/// that, the levels above it by the centring test; `early` is a test already run at some
+/// level, used if that is the first level tried. Returns the confirmed scaled level and its
+/// centre.
 fn confirm(
     parts: &[Partition],
-    minimised: f64,
-    vertex_bound: Option<f64>,
+    first_level: f64,
+    minimised: Option<f64>,
     gamma_scale: f64,
     options: &LpvOptions,
     mut early: Option<(f64, Centred)>,
 ) -> Result<(f64, Centred), LpvError> {
-    let first_level = match vertex_bound {
-        Some(lower) => minimised.max(lower * (1.0 + options.gamma_rel_tol)),
-        None => minimised,
-    };
     let mut level = first_level;
     let mut attempts = 0;
     loop {
@@ -198,7 +203,7 @@ fn confirm(
         if attempts > CONFIRM_ATTEMPTS {
             return Err(LpvError::Unconfirmed {
                 first_level: first_level * gamma_scale,
-                minimised: minimised * gamma_scale,
+                minimised: minimised.map_or(f64::NAN, |m| m * gamma_scale),
                 attempts: CONFIRM_ATTEMPTS,
             });
         }

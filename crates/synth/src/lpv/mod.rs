@@ -11,27 +11,27 @@
 //!    route only: a vertex where it fails loses its bound, NaN), and their
 //!    maximum γ₀ — a lower bound of the polytopic γ — scales the performance channels,
 //!    `B1/√γ₀`, `C1/√γ₀`, `D11/γ₀`, so that the LMIs are solved for γ near 1.
-//! 2. **γ LMI problem** ([`gamma`]): minimise γ + ε (tr R + tr S) subject to the 2^(l+1) vertex LMIs
-//!    and `[R I; I S] ⪰ 0` ([`lmi`]), with R, S ⪯ β I (the bound `hinfgs` uses too).
-//!    The minimised γ is confirmed by a centring test (maximise the margin t with which every
-//!    LMI holds strictly; t > 0 is feasibility), then narrowed by bisection on centring tests
-//!    from the largest vertex Riccati γ_opt (or, with `vertex_lower_bound: false`, from a
+//! 2. **γ LMI problem** ([`gamma`]): with the vertex bound γ_b, the centring test (maximise
+//!    the margin t with which every LMI holds strictly; t > 0 is feasibility) at γ_b (1 + rel_tol)
+//!    comes first: when it holds, that level is γ_lmi (no level below γ_b is feasible) and
+//!    nothing is minimised. Otherwise, or without the bound: minimise γ + ε (tr R + tr S)
+//!    subject to the 2^(l+1) vertex LMIs and `[R I; I S] ⪰ 0` ([`lmi`]), with R, S ⪯ β I (the
+//!    bound `hinfgs` uses too); confirm the minimised γ by the centring test, then narrow it
+//!    by bisection on centring tests from γ_b (or, with `vertex_lower_bound: false`, from a
 //!    level the tests call infeasible). Each test is posed in the coordinates of the last
 //!    feasible centre (R = T_R R̃ T_Rᵀ, S = T_S S̃ T_Sᵀ, the same LMIs exactly; see
 //!    [`lmi::Coordinates`]): near the optimum R and S grow to 1e6 in some directions, and in
 //!    the plant's coordinates the solver then calls feasible levels infeasible. There R̃, S̃
 //!    are bounded relative to the last centre, not by β, so the narrowing decides the LMIs
 //!    with R and S free, as `hinfgs`'s γ_opt is defined; β serves the minimisation and
-//!    step 3. With the vertex bound, the first level confirmation tries (just above the
-//!    bound, γ_b (1 + rel_tol)) is known before the minimisation: that test runs beside it
-//!    (rayon) and is kept when the minimised γ is not above that level; when it confirms,
-//!    γ_lmi is that level (the bisection has nothing to narrow).
+//!    step 3.
 //! 3. **Centring** ([`centre`]): at γ = γ_lmi (1 + backoff), maximise the margin t in the plant's
 //!    coordinates, so that the controllers are built from an interior point of moderate size.
-//!    The centring at γ_b (1 + rel_tol)(1 + backoff) runs beside step 2 and is used when
-//!    γ_lmi comes out as γ_b (1 + rel_tol), the same problem solved earlier.
+//!    The centring at γ_b (1 + rel_tol)(1 + backoff) runs beside step 2 (rayon) and is used
+//!    when γ_lmi comes out as γ_b (1 + rel_tol), the same problem solved earlier.
 //! 4. **Vertex controllers** from R, S through the common closed-loop Lyapunov matrix X_cl
-//!    ([`reconstruct`]).
+//!    ([`reconstruct`]): at each vertex the central solution of the bounded-real LMI in
+//!    closed form ([`central`]), with the SDP as the fallback.
 //! 5. **Certificate**, on the user's vertex plants: each closed loop stable, its H∞ norm by
 //!    the level-set method at most γ (1 + 1e-6), the bounded-real Riccati equation solvable
 //!    at γ (1 + 1e-6), the bounded-real LMI with the common X_cl negative definite (the
@@ -43,6 +43,7 @@
 //!    times); nothing uncertified is returned.
 
 mod balance;
+pub(crate) mod central;
 pub(crate) mod centre;
 mod certificate;
 mod error;

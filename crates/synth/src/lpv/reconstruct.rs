@@ -12,6 +12,7 @@ use lti::StateSpace;
 use lti::interconnect::Partition;
 
 use super::LpvError;
+use super::central::ChangedVariableLmi;
 use super::lmi::identity;
 use crate::sdp::{Affine, LmiMargin, Problem, SdpSettings};
 
@@ -147,9 +148,11 @@ pub struct VertexController {
 /// [ ·                      ·                       ·             −γI                ]
 /// ```
 ///
-/// whose data are R and S themselves rather than X_cl. First the largest margin t with which
-/// it holds (the new variables bounded by `bound` in spectral norm), then the smallest such
-/// norm at half that margin; Ω = [A_K B_K; C_K D_K] is recovered by inverting the change.
+/// whose data are R and S themselves rather than X_cl. Its central solution in closed form
+/// ([`super::central`]) is taken when it holds; otherwise (double precision fails it) two
+/// SDPs give Ω: first the largest margin t with which the LMI holds (the new variables
+/// bounded by `bound` in spectral norm), then the smallest such norm at half that margin.
+/// Ω = [A_K B_K; C_K D_K] is recovered by inverting the change.
 pub fn vertex_controller(
     p: &Partition,
     r: &Mat<f64>,
@@ -214,29 +217,35 @@ pub fn vertex_controller(
         Ok((problem, hat, t))
     };
 
-    let (mut margin_problem, _, t) = build(None)?;
-    margin_problem.minimize_scalar(t, -1.0);
-    margin_problem.upper_bound(t, gamma);
-    let first = margin_problem.solve(settings)?;
-    // The certificate judges the controller; what counts here is the LMI's actual smallest
-    // eigenvalue at the returned point, whatever the solver's accuracy flag.
-    let best = first.scalar(t);
-    let actual = first.report.lmis[0].min_eigenvalue + best;
-    if !(actual > 0.0) {
-        return Err(LpvError::NoVertexController {
-            margin: actual,
-            status: first.report.status,
-        });
-    }
-    let (mut norm_problem, hat, size) = build(Some(NORM_STEP_MARGIN * actual))?;
-    norm_problem.minimize_scalar(size, 1.0);
-    let second = norm_problem.solve(settings)?;
-    let chosen = if second.report.lmis[0].min_eigenvalue > -NORM_STEP_LOSS * actual {
-        &second
-    } else {
-        &first
+    let central = ChangedVariableLmi::new(p, r, s, gamma);
+    let h = match central.central()? {
+        Some(omega) if central.margin(&omega)? > 0.0 => omega,
+        _ => {
+            let (mut margin_problem, _, t) = build(None)?;
+            margin_problem.minimize_scalar(t, -1.0);
+            margin_problem.upper_bound(t, gamma);
+            let first = margin_problem.solve(settings)?;
+            // The certificate judges the controller; what counts here is the LMI's actual smallest
+            // eigenvalue at the returned point, whatever the solver's accuracy flag.
+            let best = first.scalar(t);
+            let actual = first.report.lmis[0].min_eigenvalue + best;
+            if !(actual > 0.0) {
+                return Err(LpvError::NoVertexController {
+                    margin: actual,
+                    status: first.report.status,
+                });
+            }
+            let (mut norm_problem, hat, size) = build(Some(NORM_STEP_MARGIN * actual))?;
+            norm_problem.minimize_scalar(size, 1.0);
+            let second = norm_problem.solve(settings)?;
+            let chosen = if second.report.lmis[0].min_eigenvalue > -NORM_STEP_LOSS * actual {
+                &second
+            } else {
+                &first
+            };
+            chosen.mat(hat)
+        }
     };
-    let h = chosen.mat(hat);
     let a_hat = h.as_ref().submatrix(0, 0, n, n).to_owned();
     let b_hat = h.as_ref().submatrix(0, n, n, nmeas).to_owned();
     let c_hat = h.as_ref().submatrix(n, 0, ncon, n).to_owned();

@@ -78,6 +78,7 @@ impl Problem {
             tol_feas: settings.tolerance,
             presolve_enable: false,
             chordal_decomposition_enable: false,
+            direct_solve_method: "faer".into(),
             time_limit: settings.time_limit_s.unwrap_or(f64::INFINITY),
             ..DefaultSettings::default()
         };
