@@ -14,6 +14,7 @@ use nalgebra::{Matrix2, Matrix3, SMatrix, SVector, Vector2, Vector3};
 
 use crate::appendage::{Appendage, cross, perp, rotation};
 use crate::jacobian::absolute_angles;
+use crate::ldl::ldl_solve;
 use crate::{MassAccounting, ModelError, Parameters};
 
 /// Number of generalized coordinates of the full model.
@@ -46,14 +47,57 @@ pub type FullState = SVector<f64, 14>;
 
 type Mass = SMatrix<f64, COORDINATES, COORDINATES>;
 
-/// A rigid body of the chain: its centre of mass is at R₀ + Σ_{j<frames} Rot(φⱼ) armⱼ and it
-/// rotates with φ_{frames−1}.
+/// A rigid body of the chain: body i (0 the base, 1 and 2 the links) has its centre of mass at
+/// R₀ + Σ_{j≤i} Rot(φⱼ) armⱼ and rotates with φᵢ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct RigidBody {
     mass: f64,
     inertia: f64,
     arms: [Vector2<f64>; 3],
-    frames: usize,
+}
+
+impl RigidBody {
+    /// Adds this body's m JᵀJ + I jᵀj to `m` and m Jᵀ (J̇ Q̇) to `b`, for the body with
+    /// `FRAMES` = i + 1 frames; with `LOWER`, only the lower triangle of `m`.
+    ///
+    /// J = [I₂ turned arms] is zero beyond its first 2 + `FRAMES` columns, so only that block
+    /// is formed (the same products in the same order as the full ones).
+    #[inline(always)]
+    fn add_inertia_terms<const FRAMES: usize, const LOWER: bool>(
+        &self,
+        frames: &Frames,
+        phi_dot: &[f64; 3],
+        m: &mut Mass,
+        b: &mut Coordinates,
+    ) {
+        let cols = coordinate::THETA0 + FRAMES;
+        let mut jac = [[1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0]];
+        let mut accel = Vector2::zeros();
+        let links = frames.rot.iter().zip(&self.arms).zip(phi_dot);
+        for (j, ((rot, arm), rate)) in links.take(FRAMES).enumerate() {
+            let w = rot * arm;
+            let turn = perp(&w);
+            for col in 0..=j {
+                jac[0][coordinate::THETA0 + col] += turn.x;
+                jac[1][coordinate::THETA0 + col] += turn.y;
+            }
+            accel -= rate * rate * w;
+        }
+        for i in 0..cols {
+            let (ax, ay) = (self.mass * jac[0][i], self.mass * jac[1][i]);
+            let last = if LOWER { i + 1 } else { cols };
+            for j in 0..last {
+                m[(i, j)] += ax * jac[0][j] + ay * jac[1][j];
+            }
+            b[i] += ax * accel.x + ay * accel.y;
+        }
+        for i in 0..FRAMES {
+            let last = if LOWER { i + 1 } else { FRAMES };
+            for j in 0..last {
+                m[(coordinate::THETA0 + i, coordinate::THETA0 + j)] += self.inertia;
+            }
+        }
+    }
 }
 
 /// Inputs of [`FullModel::consistent_state`].
@@ -156,19 +200,16 @@ impl FullModel {
                 mass: m0,
                 inertia: i0,
                 arms: [c0, Vector2::zeros(), Vector2::zeros()],
-                frames: 1,
             },
             RigidBody {
                 mass: l1.mass,
                 inertia: l1.inertia,
                 arms: [joint1, x(l1.l), Vector2::zeros()],
-                frames: 2,
             },
             RigidBody {
                 mass: l2.mass,
                 inertia: l2.inertia,
                 arms: [joint1, x(l1.l + l1.r), x(l2.l)],
-                frames: 3,
             },
         ];
         let total_mass =
@@ -191,8 +232,9 @@ impl FullModel {
         self.total_mass
     }
 
-    /// M(Q) and b(Q, Q̇): the generalized inertia forces are M Q̈ + b.
-    fn inertia_terms(&self, q: &Coordinates, qd: &Coordinates) -> (Mass, Coordinates) {
+    /// M(Q) and b(Q, Q̇): the generalized inertia forces are M Q̈ + b. With `LOWER`, only the
+    /// lower triangle of M is formed (the upper one stays zero), all that [`ldl_solve`] reads.
+    fn inertia_terms<const LOWER: bool>(&self, q: &Coordinates, qd: &Coordinates) -> (Mass, Coordinates) {
         let frames = Frames::new(q);
         let phi_dot = [
             qd[coordinate::THETA0],
@@ -201,35 +243,10 @@ impl FullModel {
         ];
         let mut m = Mass::zeros();
         let mut b = Coordinates::zeros();
-        for body in &self.bodies {
-            // J = [I₂ turned arms] is zero beyond its first `cols` columns, so only that block of
-            // m J̃ᵀ J̃ and m J̃ᵀ a is formed (the same products in the same order as the full ones).
-            let cols = coordinate::THETA0 + body.frames;
-            let mut jac = [[1.0, 0.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0, 0.0]];
-            let mut accel = Vector2::zeros();
-            let links = frames.rot.iter().zip(&body.arms).zip(phi_dot);
-            for (j, ((rot, arm), rate)) in links.take(body.frames).enumerate() {
-                let w = rot * arm;
-                let turn = perp(&w);
-                for col in 0..=j {
-                    jac[0][coordinate::THETA0 + col] += turn.x;
-                    jac[1][coordinate::THETA0 + col] += turn.y;
-                }
-                accel -= rate * rate * w;
-            }
-            for i in 0..cols {
-                let (ax, ay) = (body.mass * jac[0][i], body.mass * jac[1][i]);
-                for j in 0..cols {
-                    m[(i, j)] += ax * jac[0][j] + ay * jac[1][j];
-                }
-                b[i] += ax * accel.x + ay * accel.y;
-            }
-            m.view_mut(
-                (coordinate::THETA0, coordinate::THETA0),
-                (body.frames, body.frames),
-            )
-            .add_scalar_mut(body.inertia);
-        }
+        let [b0, b1, b2] = &self.bodies;
+        b0.add_inertia_terms::<1, LOWER>(&frames, &phi_dot, &mut m, &mut b);
+        b1.add_inertia_terms::<2, LOWER>(&frames, &phi_dot, &mut m, &mut b);
+        b2.add_inertia_terms::<3, LOWER>(&frames, &phi_dot, &mut m, &mut b);
         let rot0 = &frames.rot[0];
         for a in self.appendages() {
             a.add_mass_matrix(&mut m, rot0, q[a.index]);
@@ -263,7 +280,7 @@ impl FullModel {
     /// The mass matrix M(Q) (kinetic energy ½ Q̇ᵀ M Q̇); a switched-off coordinate has a unit
     /// diagonal entry and no coupling.
     pub fn mass_matrix(&self, q: &Coordinates) -> SMatrix<f64, COORDINATES, COORDINATES> {
-        self.inertia_terms(q, &Coordinates::zeros()).0
+        self.inertia_terms::<false>(q, &Coordinates::zeros()).0
     }
 
     /// Applied generalized forces f: τ on q₁, q₂, spring and damper forces on η and s.
@@ -285,7 +302,7 @@ impl FullModel {
         tau: &Vector2<f64>,
     ) -> Result<Coordinates, ModelError> {
         let qd = self.active_rates(qd);
-        let (m, b) = self.inertia_terms(q, &qd);
+        let (m, b) = self.inertia_terms::<true>(q, &qd);
         let rhs = self.generalized_forces(q, &qd, tau) - b;
         ldl_solve(&m, &rhs).ok_or(ModelError::NotPositiveDefinite { which: "full" })
     }
@@ -328,9 +345,9 @@ impl FullModel {
     pub fn centre_of_mass(&self, q: &Coordinates) -> Vector2<f64> {
         let frames = Frames::new(q);
         let r0 = Vector2::new(q[coordinate::X0], q[coordinate::Y0]);
-        let bodies = self.bodies.iter().map(|body| {
+        let bodies = self.bodies.iter().enumerate().map(|(i, body)| {
             body.mass
-                * (0..body.frames)
+                * (0..=i)
                     .map(|j| frames.rot[j] * body.arms[j])
                     .sum::<Vector2<f64>>()
         });
@@ -398,51 +415,4 @@ impl FullModel {
         let qd = self.active_rates(&x.fixed_rows::<COORDINATES>(COORDINATES).into_owned());
         (q, qd)
     }
-}
-
-/// x with M x = r for a symmetric positive-definite M, from its lower triangle by M = L D Lᵀ
-/// (L unit lower triangular, D diagonal); `None` when a pivot is not positive (M is then not
-/// positive definite) or not a number. Fixed-size and with one division per pivot: the
-/// factorisation and both substitutions need no square root and no further division.
-fn ldl_solve(m: &Mass, r: &Coordinates) -> Option<Coordinates> {
-    const N: usize = COORDINATES;
-    let mut l = [[0.0; N]; N];
-    let mut inv_d = [0.0; N];
-    let mut d = [0.0; N];
-    for j in 0..N {
-        let mut w = [0.0; N];
-        let mut pivot = m[(j, j)];
-        for k in 0..j {
-            w[k] = l[j][k] * d[k];
-            pivot -= w[k] * l[j][k];
-        }
-        if pivot.is_nan() || pivot <= 0.0 {
-            return None;
-        }
-        d[j] = pivot;
-        inv_d[j] = 1.0 / pivot;
-        for i in j + 1..N {
-            let mut v = m[(i, j)];
-            for k in 0..j {
-                v -= l[i][k] * w[k];
-            }
-            l[i][j] = v * inv_d[j];
-        }
-    }
-    let mut x = [0.0; N];
-    for i in 0..N {
-        let mut v = r[i];
-        for k in 0..i {
-            v -= l[i][k] * x[k];
-        }
-        x[i] = v;
-    }
-    for i in (0..N).rev() {
-        let mut v = x[i] * inv_d[i];
-        for k in i + 1..N {
-            v -= l[k][i] * x[k];
-        }
-        x[i] = v;
-    }
-    Some(Coordinates::from(x))
 }

@@ -24,6 +24,7 @@ pub mod full;
 mod inertia;
 pub mod integrate;
 mod jacobian;
+mod ldl;
 pub mod lpv;
 pub mod panel;
 pub mod parameters;
