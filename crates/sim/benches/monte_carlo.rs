@@ -7,7 +7,6 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use formats::ControllerFile;
-use sim::metrics::Metrics;
 use sim::run::{RunOptions, Setup};
 use sim::scenario::Scenario;
 use std::hint::black_box;
@@ -26,7 +25,11 @@ fn draw(c: &mut Criterion) {
         let file = ControllerFile::load(&path)
             .unwrap_or_else(|e| panic!("{}: {e} (run `cargo xtask evaluate` first)", path.display()));
         group.bench_function(name, |b| {
-            b.iter(|| Metrics::of(&setup.run(name, black_box(&file), black_box(&options)).unwrap()))
+            b.iter(|| {
+                setup
+                    .run_metrics(name, black_box(&file), black_box(&options))
+                    .unwrap()
+            })
         });
     }
     group.finish();

@@ -10,10 +10,14 @@ use ffsms::{FullModel, FullState, InitialConditions, ModelError, coordinate};
 
 use crate::SimError;
 use crate::law::{ControlLaw, JointMeasurement, JointReference};
+use crate::metrics::{Metrics, SampleAccumulator};
 use crate::noise::{MeasurementNoise, NoiseSettings};
 use crate::record::{Record, Row};
 use crate::scenario::ReferenceAcceleration;
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Desired, Trajectory};
+
+/// Joints of the planar arm.
+const JOINTS: usize = 2;
 
 /// How one run is set up.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -50,19 +54,33 @@ pub fn initial_state(plant: &FullModel, settings: &LoopSettings) -> Result<FullS
     Ok(plant.consistent_state(&ic)?)
 }
 
-/// Runs `law` (reset first) on `plant` from [`initial_state`]; `name` labels errors and the
-/// record.
-pub fn run(
+/// What the loop hands out at each control sample k.
+struct Sample<'a> {
+    k: usize,
+    t: f64,
+    x: &'a FullState,
+    desired: &'a Desired,
+    tau: Vector2<f64>,
+    /// e = q_d − q (true q).
+    error: Vector2<f64>,
+    /// Wall time of the law's `step` (µs); NaN when not timed.
+    step_time_us: f64,
+}
+
+/// Runs `law` (reset first) on `plant` from [`initial_state`], handing every control sample to
+/// `observe`, and returns the final state; `timed`: measure each `step` call's wall time.
+fn simulate(
     name: &str,
     law: &mut dyn ControlLaw,
     plant: &FullModel,
     settings: &LoopSettings,
-) -> Result<Record, SimError> {
+    timed: bool,
+    mut observe: impl FnMut(&Sample<'_>),
+) -> Result<FullState, SimError> {
     law.reset();
     let n = settings.periods();
     let h = settings.period;
     let mut noise = settings.noise.map(MeasurementNoise::new);
-    let mut record = Record::with_capacity(name, law.kind(), n + 1, n / settings.record_every.max(1) + 2);
     let mut x = initial_state(plant, settings)?;
     for k in 0..=n {
         let t = k as f64 * h;
@@ -88,22 +106,63 @@ pub fn run(
             qd: desired.qd,
             qdd,
         };
-        let start = Instant::now();
+        let start = timed.then(Instant::now);
         let tau = law.step(&measurement, &reference);
-        let elapsed = start.elapsed();
+        let step_time_us = start.map_or(f64::NAN, |s| s.elapsed().as_secs_f64() * 1e6);
         if !(tau.iter().all(|v| v.is_finite()) && x.iter().all(|v| v.is_finite())) {
             return Err(SimError::Diverged { name: name.into(), t });
         }
-        record.push_sample(desired.q - q, tau, elapsed.as_secs_f64() * 1e6);
-        if k % settings.record_every.max(1) == 0 || k == n {
-            record.push_row(Row::new(t, &x, &desired, &tau, plant.energy(&x)));
-        }
+        observe(&Sample {
+            k,
+            t,
+            x: &x,
+            desired: &desired,
+            tau,
+            error: desired.q - q,
+            step_time_us,
+        });
         if k < n {
             let mut f =
                 |_t: f64, s: &FullState| -> Result<FullState, ModelError> { plant.state_derivative(s, &tau) };
             x = rk4(&mut f, t, &x, t + h, settings.substeps.max(1))?;
         }
     }
+    Ok(x)
+}
+
+/// Runs `law` (reset first) on `plant` from [`initial_state`]; `name` labels errors and the
+/// record.
+pub fn run(
+    name: &str,
+    law: &mut dyn ControlLaw,
+    plant: &FullModel,
+    settings: &LoopSettings,
+) -> Result<Record, SimError> {
+    let n = settings.periods();
+    let every = settings.record_every.max(1);
+    let mut record = Record::with_capacity(name, law.kind(), n + 1, n / every + 2);
+    let x = simulate(name, law, plant, settings, true, |s| {
+        record.push_sample(s.error, s.tau, s.step_time_us);
+        if s.k % every == 0 || s.k == n {
+            record.push_row(Row::new(s.t, s.x, s.desired, &s.tau, plant.energy(s.x)));
+        }
+    })?;
     record.set_final_state(x);
     Ok(record)
+}
+
+/// The metrics of the run [`run`] makes, without its record: no step is timed (the step-time
+/// figures are NaN) and no time series is kept, as a Monte Carlo draw needs. The metrics are
+/// those of [`Metrics::of`] on [`run`]'s record, bit for bit.
+pub fn run_metrics(
+    name: &str,
+    law: &mut dyn ControlLaw,
+    plant: &FullModel,
+    settings: &LoopSettings,
+) -> Result<Metrics, SimError> {
+    let mut samples = SampleAccumulator::new(JOINTS);
+    simulate(name, law, plant, settings, false, |s| {
+        samples.push(s.error.as_slice(), s.tau.as_slice());
+    })?;
+    Ok(samples.metrics(&[]))
 }

@@ -37,22 +37,6 @@ pub struct Metrics {
     pub step_time_p99_us: f64,
 }
 
-fn rms(values: &mut dyn Iterator<Item = f64>) -> f64 {
-    let (sum, n) = values.fold((0.0, 0usize), |(s, n), v| (s + v * v, n + 1));
-    if n == 0 { 0.0 } else { (sum / n as f64).sqrt() }
-}
-
-fn per_joint<S: AsRef<[f64]>>(series: &[S], f: fn(&mut dyn Iterator<Item = f64>) -> f64) -> Vec<f64> {
-    let joints = series.first().map_or(0, |v| v.as_ref().len());
-    (0..joints)
-        .map(|j| f(&mut series.iter().map(|v| v.as_ref()[j])))
-        .collect()
-}
-
-fn max_abs(values: &mut dyn Iterator<Item = f64>) -> f64 {
-    values.fold(0.0, |m, v| m.max(v.abs()))
-}
-
 /// The `p`-quantile (0 ≤ p ≤ 1) of `values` by linear interpolation between order statistics;
 /// NaN for an empty slice.
 pub fn quantile(values: &[f64], p: f64) -> f64 {
@@ -108,33 +92,91 @@ impl Metrics {
     }
 
     /// The metrics of one run's control samples, for any number of joints: the error e and
-    /// the torque τ at each sample (one value per joint), and the wall time of each `step`.
+    /// the torque τ at each sample (one value per joint, as many as the first sample's error
+    /// has), and the wall time of each `step`.
     pub fn of_samples<S: AsRef<[f64]>>(errors: &[S], torques: &[S], step_times_us: &[f64]) -> Self {
-        let rms_error = per_joint(errors, rms);
-        let max_error = per_joint(errors, max_abs);
-        let rms_torque = per_joint(torques, rms);
-        let peak = per_joint(torques, max_abs);
-        let changes: Vec<Vec<f64>> = torques
-            .windows(2)
-            .map(|w| {
-                w[1].as_ref()
-                    .iter()
-                    .zip(w[0].as_ref())
-                    .map(|(b, a)| b - a)
-                    .collect()
-            })
-            .collect();
-        let roughness = per_joint(&changes, rms);
+        let joints = errors.first().map_or(0, |e| e.as_ref().len());
+        let mut samples = SampleAccumulator::new(joints);
+        for (e, t) in errors.iter().zip(torques) {
+            samples.push(e.as_ref(), t.as_ref());
+        }
+        samples.metrics(step_times_us)
+    }
+}
+
+/// Running sums and maxima of the criteria over a run's control samples, per joint: the
+/// metrics without keeping the samples. Each sum is accumulated in sample order, as a fold
+/// over the stored samples would, so the metrics do not depend on which route computed them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SampleAccumulator {
+    samples: usize,
+    error_squares: Vec<f64>,
+    max_error: Vec<f64>,
+    torque_squares: Vec<f64>,
+    peak_torque: Vec<f64>,
+    change_squares: Vec<f64>,
+    last_torque: Vec<f64>,
+}
+
+impl SampleAccumulator {
+    /// No samples yet, for `joints` joints.
+    pub fn new(joints: usize) -> Self {
         Self {
+            samples: 0,
+            error_squares: vec![0.0; joints],
+            max_error: vec![0.0; joints],
+            torque_squares: vec![0.0; joints],
+            peak_torque: vec![0.0; joints],
+            change_squares: vec![0.0; joints],
+            last_torque: vec![0.0; joints],
+        }
+    }
+
+    /// Adds one control sample: the error e and the torque τ, one value per joint (values
+    /// beyond the accumulator's joints are ignored).
+    pub fn push(&mut self, error: &[f64], torque: &[f64]) {
+        for (j, &e) in error.iter().enumerate().take(self.error_squares.len()) {
+            self.error_squares[j] += e * e;
+            self.max_error[j] = self.max_error[j].max(e.abs());
+        }
+        for (j, &t) in torque.iter().enumerate().take(self.torque_squares.len()) {
+            self.torque_squares[j] += t * t;
+            self.peak_torque[j] = self.peak_torque[j].max(t.abs());
+            if self.samples > 0 {
+                let change = t - self.last_torque[j];
+                self.change_squares[j] += change * change;
+            }
+            self.last_torque[j] = t;
+        }
+        self.samples += 1;
+    }
+
+    /// The metrics of the samples so far, with the wall time of each `step` (any number; none
+    /// gives NaN step-time figures). The roughness needs two samples: with fewer it has no
+    /// per-joint values.
+    pub fn metrics(&self, step_times_us: &[f64]) -> Metrics {
+        let rms = |sums: &[f64], n: usize| -> Vec<f64> {
+            sums.iter()
+                .map(|s| if n == 0 { 0.0 } else { (s / n as f64).sqrt() })
+                .collect()
+        };
+        let rms_error = rms(&self.error_squares, self.samples);
+        let rms_torque = rms(&self.torque_squares, self.samples);
+        let roughness = if self.samples < 2 {
+            Vec::new()
+        } else {
+            rms(&self.change_squares, self.samples - 1)
+        };
+        Metrics {
             rms_error_rad: joint_rms(&rms_error),
-            max_error_rad: largest(&max_error),
+            max_error_rad: largest(&self.max_error),
             rms_torque_nm: joint_rms(&rms_torque),
-            peak_torque_nm: largest(&peak),
+            peak_torque_nm: largest(&self.peak_torque),
             roughness_nm: joint_rms(&roughness),
             rms_error_per_joint_rad: rms_error,
-            max_error_per_joint_rad: max_error,
+            max_error_per_joint_rad: self.max_error.clone(),
             rms_torque_per_joint_nm: rms_torque,
-            peak_torque_per_joint_nm: peak,
+            peak_torque_per_joint_nm: self.peak_torque.clone(),
             roughness_per_joint_nm: roughness,
             step_time_median_us: quantile(step_times_us, 0.5),
             step_time_p99_us: quantile(step_times_us, 0.99),

@@ -10,6 +10,7 @@ use formats::PlantDescription;
 use crate::SimError;
 use crate::closed_loop::{self, LoopSettings};
 use crate::law::{self, LawSettings};
+use crate::metrics::Metrics;
 use crate::noise::NoiseSettings;
 use crate::plant::{self, PlantVariation};
 use crate::record::Record;
@@ -227,5 +228,19 @@ impl Setup {
         let (settings, plant, law_settings) = self.prepare(file, options)?;
         let mut law = law::build(file, &law_settings)?;
         closed_loop::run(name, law.as_mut(), &plant, &settings)
+    }
+
+    /// The metrics of the run [`Setup::run`] makes, without timing the law's steps or keeping
+    /// a record ([`closed_loop::run_metrics`]): what a Monte Carlo draw needs. The step-time
+    /// figures are NaN; the others equal those of [`Metrics::of`] on [`Setup::run`]'s record.
+    pub fn run_metrics(
+        &self,
+        name: &str,
+        file: &ControllerFile,
+        options: &RunOptions,
+    ) -> Result<Metrics, SimError> {
+        let (settings, plant, law_settings) = self.prepare(file, options)?;
+        let mut law = law::build(file, &law_settings)?;
+        closed_loop::run_metrics(name, law.as_mut(), &plant, &settings)
     }
 }

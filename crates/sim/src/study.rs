@@ -238,7 +238,7 @@ pub fn run(
                 draw,
                 ..RunOptions::default()
             };
-            Ok(Metrics::of(&setup.run(&ctl.name, &ctl.file, &options)?))
+            setup.run_metrics(&ctl.name, &ctl.file, &options)
         };
         let stats = monte_carlo(outcomes.len(), draws, &run, progress)?;
         for (outcome, stats) in outcomes.iter_mut().zip(stats) {

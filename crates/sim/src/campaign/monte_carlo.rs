@@ -81,7 +81,7 @@ pub fn run_shard(
             draw,
             ..RunOptions::default()
         };
-        Ok(Metrics::of(&setup.run(&ctl.name, &ctl.file, &options)?))
+        setup.run_metrics(&ctl.name, &ctl.file, &options)
     };
     let items = study::monte_carlo_draws(controllers.len(), &draw_numbers, &run, progress)?;
     let context = MonteCarloContext {

@@ -156,9 +156,7 @@ fn run(
                     draw,
                     ..RunOptions::default()
                 };
-                Ok(DrawMetrics::of(&Metrics::of(
-                    &plan.setup.run(name, file, &options)?,
-                )))
+                Ok(DrawMetrics::of(&plan.setup.run_metrics(name, file, &options)?))
             })
             .collect::<Result<Vec<_>, SimError>>()?;
         Some(MonteCarloStats::of(&metrics))
