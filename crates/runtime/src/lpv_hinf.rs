@@ -236,36 +236,36 @@ fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
     b.iter().all(|v| v.is_finite())
 }
 
-/// Entries blended at once by [`blend`], held in registers while the vertices are added.
-const BLEND_BLOCK: usize = 8;
-
 /// `out = Σ_k a_k M_k` over the vertices with a non-zero weight a_k, summed in vertex order
-/// (36). Blocks of [`BLEND_BLOCK`] entries are summed over all vertices before they are
-/// stored, so `out` is written once instead of once per vertex.
-fn blend(out: &mut [f64], vertices: &[DMatrix<f64>], weights: &[f64]) {
-    let whole = out.len() - out.len() % BLEND_BLOCK;
-    let (blocks, rest) = out.split_at_mut(whole);
-    for (b, chunk) in blocks.chunks_exact_mut(BLEND_BLOCK).enumerate() {
-        let start = b * BLEND_BLOCK;
-        let mut acc = [0.0; BLEND_BLOCK];
-        for (vertex, &a) in vertices.iter().zip(weights) {
+/// (36); `vertices` holds the M_k one after the other, `out.len()` entries each. Blocks of
+/// entries are summed over all vertices in registers before they are stored, so `out` is
+/// written once instead of once per vertex: blocks of 16 (eight two-lane registers, enough
+/// independent sums to hide the latency of each addition), then of 4, then single entries.
+fn blend(out: &mut [f64], vertices: &[f64], weights: &[f64]) {
+    let done = blend_blocks::<16>(out, 0, vertices, weights);
+    let done = blend_blocks::<4>(out, done, vertices, weights);
+    blend_blocks::<1>(out, done, vertices, weights);
+}
+
+/// [`blend`] of the entries from `start` on in blocks of `B`, as many whole blocks as fit;
+/// returns the index of the first entry left.
+#[inline(always)]
+fn blend_blocks<const B: usize>(out: &mut [f64], start: usize, vertices: &[f64], weights: &[f64]) -> usize {
+    let len = out.len();
+    let end = start + (len - start) / B * B;
+    for (b, chunk) in out[start..end].chunks_exact_mut(B).enumerate() {
+        let first = start + b * B;
+        let mut acc = [0.0; B];
+        for (vertex, &a) in vertices.chunks_exact(len).zip(weights) {
             if a != 0.0 {
-                let v = &vertex.as_slice()[start..start + BLEND_BLOCK];
-                for (s, x) in acc.iter_mut().zip(v) {
+                for (s, x) in acc.iter_mut().zip(&vertex[first..first + B]) {
                     *s += a * x;
                 }
             }
         }
         chunk.copy_from_slice(&acc);
     }
-    for (i, entry) in rest.iter_mut().enumerate() {
-        *entry = 0.0;
-        for (vertex, &a) in vertices.iter().zip(weights) {
-            if a != 0.0 {
-                *entry += a * vertex.as_slice()[whole + i];
-            }
-        }
-    }
+    end
 }
 
 /// The LPV/H∞ law (34)–(39).
@@ -294,8 +294,9 @@ pub struct LpvHinfLaw {
     order: usize,
     /// The control period T (s).
     dt: f64,
-    /// One continuous `[A_k B_k; C_k D_k]` per vertex, (n + N) × (n + 2N).
-    stacked: Vec<DMatrix<f64>>,
+    /// The continuous `[A_k B_k; C_k D_k]` of every vertex, (n + N) × (n + 2N) each
+    /// (column-major), one after the other.
+    stacked: Vec<f64>,
     /// `[A(ρ) B(ρ); C(ρ) D(ρ)] = Σ a_k [A_k B_k; C_k D_k]`.
     blended: DMatrix<f64>,
     /// `[x_c; e]`.
@@ -363,11 +364,11 @@ impl LpvHinfLaw {
                 });
             }
         }
-        let stacked: Vec<DMatrix<f64>> = vertices
+        let stacked: Vec<f64> = vertices
             .iter()
-            .map(|k| stack_blocks(k.a(), k.b(), k.c(), k.d()))
+            .flat_map(|k| stack_blocks(k.a(), k.b(), k.c(), k.d()).as_slice().to_vec())
             .collect();
-        finite("vertex controller entry", stacked.iter().flatten())?;
+        finite("vertex controller entry", &stacked)?;
         Ok(Self {
             model,
             lpv: QuasiLpv::new(model, h_cm),
