@@ -933,11 +933,11 @@ fn simulate_rejects_non_positive_and_nan_durations_and_rates() {
 #[test]
 fn simulate_rejects_runs_too_long_to_integrate() {
     let dir = mbpd_workspace();
-    // 1e5 control samples of 1000 RK4 steps each (integrator.max_step_s = 1e-3).
+    // 1e5 control samples of 1000 integration steps each (integrator.max_step_s = 1e-3).
     simulate_fails(
         dir.path(),
         &["--duration", "100001", "--control-rate", "1"],
-        &["RK4 steps", "limit of 100000000", "shorten the duration"],
+        &["integration steps", "limit of 100000000", "shorten the duration"],
     );
 }
 

@@ -1,6 +1,6 @@
-//! Integrators for ẋ = f(t, x) with fixed-size states: classical fourth-order Runge–Kutta with
-//! a fixed step, and adaptive Dormand–Prince 5(4) (local extrapolation, FSAL). Neither
-//! allocates. The right-hand side may fail; its error is passed through.
+//! Integrators for ẋ = f(t, x) with fixed-size states: classical fourth-order Runge–Kutta and
+//! Ralston's third-order Runge–Kutta with a fixed step, and adaptive Dormand–Prince 5(4)
+//! (local extrapolation, FSAL). None allocates. The right-hand side may fail; its error is passed through.
 
 use nalgebra::SVector;
 use thiserror::Error;
@@ -59,6 +59,38 @@ pub fn rk4<const N: usize, E>(
     let mut x = *x0;
     for k in 0..steps {
         x = rk4_step(f, t0 + k as f64 * h, &x, h)?;
+    }
+    Ok(x)
+}
+
+/// One step of size `h` from (t, x) of Ralston's third-order Runge–Kutta method (three
+/// stages, the coefficients with the smallest bound on the local error among the
+/// third-order three-stage methods).
+pub fn rk3_step<const N: usize, E>(
+    f: &mut impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    t: f64,
+    x: &SVector<f64, N>,
+    h: f64,
+) -> Result<SVector<f64, N>, E> {
+    let k1 = f(t, x)?;
+    let k2 = f(t + 0.5 * h, &(x + 0.5 * h * k1))?;
+    let k3 = f(t + 0.75 * h, &(x + 0.75 * h * k2))?;
+    Ok(x + h / 9.0 * (2.0 * k1 + 3.0 * k2 + 4.0 * k3))
+}
+
+/// x(t₁) by `steps` equal [`rk3_step`]s from x(t₀) = x₀ (at least one step).
+pub fn rk3<const N: usize, E>(
+    f: &mut impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+    t0: f64,
+    x0: &SVector<f64, N>,
+    t1: f64,
+    steps: usize,
+) -> Result<SVector<f64, N>, E> {
+    let steps = steps.max(1);
+    let h = (t1 - t0) / steps as f64;
+    let mut x = *x0;
+    for k in 0..steps {
+        x = rk3_step(f, t0 + k as f64 * h, &x, h)?;
     }
     Ok(x)
 }
@@ -233,6 +265,14 @@ mod tests {
         let err = |n| (rk4(&mut oscillator, 0.0, &x0, 10.0, n).unwrap() - exact(10.0)).norm();
         let ratio = err(200) / err(400);
         assert!((ratio - 16.0).abs() < 0.5, "ratio {ratio}");
+    }
+
+    #[test]
+    fn rk3_is_third_order() {
+        let x0 = Vector2::new(1.0, 0.0);
+        let err = |n| (rk3(&mut oscillator, 0.0, &x0, 10.0, n).unwrap() - exact(10.0)).norm();
+        let ratio = err(200) / err(400);
+        assert!((ratio - 8.0).abs() < 0.3, "ratio {ratio}");
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //! * [`QuasiLpv`]: the factorisation (27)–(30), (48) with scheduling parameters ρ₁…ρ₈.
 //! * [`FullModel`]: the simulation model in (x₀, y₀, θ₀, q₁, q₂, η, s) with the flexible
 //!   panel and the fuel slosh, and consistent initial states.
-//! * [`integrate`]: RK4 and adaptive Dormand–Prince integrators.
+//! * [`integrate`]: RK4, Ralston's RK3 and adaptive Dormand–Prince integrators.
 //! * [`trajectory`]: the desired joint trajectory (40)–(41).
 //! * [`spatial`]: the spatial free-floating robot with N joints from URDF: reduced model,
 //!   generalized Jacobian, full model with panel and slosh.

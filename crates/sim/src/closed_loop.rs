@@ -1,10 +1,10 @@
 //! The sampled-data loop: the law runs at the control period on noisy joint measurements,
 //! its torque is held (zero-order hold) while the true plant is integrated to the next sample
-//! by fixed-step RK4.
+//! by fixed steps of Ralston's third-order Runge–Kutta method (three stages).
 
 use std::time::Instant;
 
-use ffsms::integrate::rk4;
+use ffsms::integrate::rk3;
 use ffsms::nalgebra::Vector2;
 use ffsms::{FullModel, FullState, InitialConditions, ModelError, coordinate};
 
@@ -26,7 +26,7 @@ pub struct LoopSettings {
     pub trajectory: Trajectory,
     /// Control period (s).
     pub period: f64,
-    /// RK4 steps per control period (at least 1).
+    /// Integration steps per control period (at least 1).
     pub substeps: usize,
     /// The reference acceleration given to the law.
     pub reference_acceleration: ReferenceAcceleration,
@@ -124,7 +124,7 @@ fn simulate(
         if k < n {
             let mut f =
                 |_t: f64, s: &FullState| -> Result<FullState, ModelError> { plant.state_derivative(s, &tau) };
-            x = rk4(&mut f, t, &x, t + h, settings.substeps.max(1))?;
+            x = rk3(&mut f, t, &x, t + h, settings.substeps.max(1))?;
         }
     }
     Ok(x)

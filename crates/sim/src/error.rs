@@ -55,10 +55,10 @@ pub enum SimError {
         /// The largest number allowed.
         limit: usize,
     },
-    /// A run would take more RK4 steps than allowed.
+    /// A run would take more integration steps than allowed.
     #[error(
-        "a run of {duration_s} s at {rate_hz} Hz with RK4 steps of at most {max_step_s} s ({origin}) takes \
-         {steps:.3e} RK4 steps, more than the limit of {limit}: shorten the duration or raise the control \
+        "a run of {duration_s} s at {rate_hz} Hz with integration steps of at most {max_step_s} s ({origin}) \
+         takes {steps:.3e} integration steps, more than the limit of {limit}: shorten the duration or raise the control \
          rate or integrator.max_step_s"
     )]
     TooManySteps {
@@ -68,9 +68,9 @@ pub enum SimError {
         duration_s: f64,
         /// The control rate (Hz).
         rate_hz: f64,
-        /// The largest RK4 step (s).
+        /// The largest integration step (s).
         max_step_s: f64,
-        /// RK4 steps the run would take.
+        /// Integration steps the run would take.
         steps: f64,
         /// The largest number allowed.
         limit: usize,

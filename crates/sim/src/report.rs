@@ -185,7 +185,7 @@ pub fn monte_carlo_table(study: &Study) -> Option<String> {
 fn scenario_text(study: &Study) -> String {
     let f = &study.setup.scenario.file;
     format!(
-        "Scenario `{}`: T = {} s, control at {} Hz (zero-order hold), RK4 with steps ≤ {} s, reference \
+        "Scenario `{}`: T = {} s, control at {} Hz (zero-order hold), third-order Runge–Kutta (Ralston) with steps ≤ {} s, reference \
          acceleration {:?}, noise σ_q = {} rad, σ_q̇ = {} rad/s (seed {}), h_cm = {:?} ({} N m s in the \
          plant description), parameters ±{} % (seed {}), panel {}, slosh {}, appendage masses {:?}, H∞ part \
          discretised by {:?}.\n",

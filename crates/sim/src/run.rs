@@ -21,10 +21,10 @@ use crate::trajectory::Trajectory;
 /// step time (40 bytes), so this bounds the record at 400 MB (2.8 hours at 1 kHz).
 pub const MAX_SAMPLES: usize = 10_000_000;
 
-/// The most RK4 steps a run may take, a bound on its computing time: one step of the full
-/// model takes about 8 µs on one core, so this is about a quarter of an hour (the scenario's
-/// run takes 60 000 steps).
-pub const MAX_RK4_STEPS: usize = 100_000_000;
+/// The most integration steps a run may take, a bound on its computing time: one step of the
+/// planar full model takes about 1 µs on one core (a spatial robot's RK4 step several times
+/// more), so this is a few minutes for a planar run (the scenario's run takes 60 000 steps).
+pub const MAX_INTEGRATION_STEPS: usize = 100_000_000;
 
 /// Changes to the scenario for one run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -39,7 +39,7 @@ pub struct RunOptions {
     /// Uncertainty and noise draw: the seeds are the scenario's plus `draw` (draw 0 is the
     /// scenario as written; Monte Carlo draw i is draw i).
     pub draw: u64,
-    /// RK4 step (s), instead of the scenario's `integrator.max_step_s`.
+    /// Integration step (s), instead of the scenario's `integrator.max_step_s`.
     pub max_step_s: Option<f64>,
     /// Control rate (Hz), instead of the scenario's `control_rate_hz`.
     pub control_rate_hz: Option<f64>,
@@ -93,8 +93,8 @@ impl Setup {
         }
     }
 
-    /// Checks that a run of `duration` s at `rate` Hz with RK4 steps of at most `max_step` s
-    /// has at least one control period and fits [`MAX_SAMPLES`] and [`MAX_RK4_STEPS`].
+    /// Checks that a run of `duration` s at `rate` Hz with integration steps of at most `max_step` s
+    /// has at least one control period and fits [`MAX_SAMPLES`] and [`MAX_INTEGRATION_STEPS`].
     fn check_size(
         &self,
         options: &RunOptions,
@@ -123,14 +123,14 @@ impl Setup {
             });
         }
         let steps = samples.round() * (1.0 / rate / max_step).ceil().max(1.0);
-        if steps > MAX_RK4_STEPS as f64 {
+        if steps > MAX_INTEGRATION_STEPS as f64 {
             return Err(SimError::TooManySteps {
                 origin: origin(),
                 duration_s: duration,
                 rate_hz: rate,
                 max_step_s: max_step,
                 steps,
-                limit: MAX_RK4_STEPS,
+                limit: MAX_INTEGRATION_STEPS,
             });
         }
         Ok(())

@@ -34,11 +34,12 @@ pub enum ReferenceAcceleration {
     Sampled,
 }
 
-/// The fixed-step RK4 integration of the plant between control samples.
+/// The fixed-step integration of the plant between control samples (Ralston's third-order
+/// Runge–Kutta method, three stages).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IntegratorSettings {
-    /// Largest RK4 step (s); each control period is split into ⌈period / max_step⌉ equal steps.
+    /// Largest integration step (s); each control period is split into ⌈period / max_step⌉ equal steps.
     pub max_step_s: f64,
 }
 

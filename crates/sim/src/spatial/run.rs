@@ -16,7 +16,7 @@ use super::plant::{SpatialVariation, true_plant};
 use super::record::{SpatialRecord, SpatialRow};
 use super::scenario::SpatialScenario;
 use crate::SimError;
-use crate::run::{MAX_RK4_STEPS, MAX_SAMPLES};
+use crate::run::{MAX_INTEGRATION_STEPS, MAX_SAMPLES};
 use crate::scenario::ReferenceAcceleration;
 
 /// Changes to the spatial scenario for one run.
@@ -144,14 +144,14 @@ impl SpatialSetup {
                 limit: MAX_SAMPLES,
             });
         }
-        if samples * substeps > MAX_RK4_STEPS as f64 {
+        if samples * substeps > MAX_INTEGRATION_STEPS as f64 {
             return Err(SimError::TooManySteps {
                 origin,
                 duration_s: duration,
                 rate_hz: f.control_rate_hz,
                 max_step_s: f.integrator.max_step_s,
                 steps: samples * substeps,
-                limit: MAX_RK4_STEPS,
+                limit: MAX_INTEGRATION_STEPS,
             });
         }
         let (samples, substeps) = (samples as usize, substeps as usize);
