@@ -25,6 +25,7 @@
 
 mod cartesian;
 mod controller;
+mod elimination;
 mod error;
 mod law;
 mod lpv_hinf;

@@ -43,6 +43,7 @@ use lti::polytope::{clamp_to_box, polytopic_coordinates};
 use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
 
 use crate::controller::stack_blocks;
+use crate::elimination::solve_in_place;
 use crate::nominal::JOINTS;
 use crate::{ControlLaw, JointMeasurement, JointReference, RuntimeError};
 
@@ -195,47 +196,6 @@ fn finite<'a>(what: &'static str, values: impl IntoIterator<Item = &'a f64>) -> 
     }
 }
 
-/// Solves `m x = b` in place by Gaussian elimination with partial pivoting: the upper
-/// triangle of `m` is overwritten by U, `b` by x. Returns false (b then undefined) when a
-/// pivot is zero or not finite, or the result is not finite. Does not allocate.
-fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
-    let n = m.nrows();
-    for col in 0..n {
-        let pivot = (col..n).fold(col, |best, r| {
-            if m[(r, col)].abs() > m[(best, col)].abs() {
-                r
-            } else {
-                best
-            }
-        });
-        let size = m[(pivot, col)].abs();
-        if size == 0.0 || !size.is_finite() {
-            return false;
-        }
-        if pivot != col {
-            m.swap_rows(pivot, col);
-            b.swap_rows(pivot, col);
-        }
-        for r in col + 1..n {
-            let factor = m[(r, col)] / m[(col, col)];
-            if factor != 0.0 {
-                for c in col..n {
-                    m[(r, c)] -= factor * m[(col, c)];
-                }
-                b[r] -= factor * b[col];
-            }
-        }
-    }
-    for row in (0..n).rev() {
-        let mut sum = b[row];
-        for c in row + 1..n {
-            sum -= m[(row, c)] * b[c];
-        }
-        b[row] = sum / m[(row, row)];
-    }
-    b.iter().all(|v| v.is_finite())
-}
-
 /// `out = Σ_k a_k M_k` over the vertices with a non-zero weight a_k, summed in vertex order
 /// (36); `vertices` holds the M_k one after the other, `out.len()` entries each. Blocks of
 /// entries are summed over all vertices in registers before they are stored, so `out` is
@@ -301,8 +261,8 @@ pub struct LpvHinfLaw {
     blended: DMatrix<f64>,
     /// `[x_c; e]`.
     state_input: DVector<f64>,
-    /// `I − T A(ρ)`, factorised in place.
-    implicit: DMatrix<f64>,
+    /// `I − T A(ρ)` row by row (n × n), factorised in place.
+    implicit: Vec<f64>,
     /// `x_c + T B(ρ) e`, then x_c[k+1].
     next_state: DVector<f64>,
     /// u_K.
@@ -377,7 +337,7 @@ impl LpvHinfLaw {
             stacked,
             blended: DMatrix::zeros(order + JOINTS, order + INPUTS),
             state_input: DVector::zeros(order + INPUTS),
-            implicit: DMatrix::zeros(order, order),
+            implicit: vec![0.0; order * order],
             next_state: DVector::zeros(order),
             output: DVector::zeros(JOINTS),
             theta: vec![0.0; m],
@@ -435,12 +395,14 @@ impl ControlLaw for LpvHinfLaw {
             &self.state_input.rows(n, INPUTS),
             1.0,
         );
-        self.implicit.copy_from(&self.blended.view((0, 0), (n, n)));
-        self.implicit.scale_mut(-dt);
         for i in 0..n {
-            self.implicit[(i, i)] += 1.0;
+            let row = &mut self.implicit[i * n..(i + 1) * n];
+            for (j, entry) in row.iter_mut().enumerate() {
+                *entry = self.blended[(i, j)] * -dt;
+            }
+            row[i] += 1.0;
         }
-        if !solve_in_place(&mut self.implicit, &mut self.next_state) {
+        if !solve_in_place(&mut self.implicit, self.next_state.as_mut_slice()) {
             return self.fail();
         }
         self.state_input.rows_mut(0, n).copy_from(&self.next_state);
