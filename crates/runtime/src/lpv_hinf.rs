@@ -43,6 +43,7 @@ use lti::polytope::{clamp_to_box, polytopic_coordinates};
 use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
 
 use crate::controller::stack_blocks;
+use crate::elimination::solve_in_place;
 use crate::nominal::JOINTS;
 use crate::{ControlLaw, JointMeasurement, JointReference, RuntimeError};
 
@@ -195,77 +196,36 @@ fn finite<'a>(what: &'static str, values: impl IntoIterator<Item = &'a f64>) -> 
     }
 }
 
-/// Solves `m x = b` in place by Gaussian elimination with partial pivoting: the upper
-/// triangle of `m` is overwritten by U, `b` by x. Returns false (b then undefined) when a
-/// pivot is zero or not finite, or the result is not finite. Does not allocate.
-fn solve_in_place(m: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
-    let n = m.nrows();
-    for col in 0..n {
-        let pivot = (col..n).fold(col, |best, r| {
-            if m[(r, col)].abs() > m[(best, col)].abs() {
-                r
-            } else {
-                best
-            }
-        });
-        let size = m[(pivot, col)].abs();
-        if size == 0.0 || !size.is_finite() {
-            return false;
-        }
-        if pivot != col {
-            m.swap_rows(pivot, col);
-            b.swap_rows(pivot, col);
-        }
-        for r in col + 1..n {
-            let factor = m[(r, col)] / m[(col, col)];
-            if factor != 0.0 {
-                for c in col..n {
-                    m[(r, c)] -= factor * m[(col, c)];
-                }
-                b[r] -= factor * b[col];
-            }
-        }
-    }
-    for row in (0..n).rev() {
-        let mut sum = b[row];
-        for c in row + 1..n {
-            sum -= m[(row, c)] * b[c];
-        }
-        b[row] = sum / m[(row, row)];
-    }
-    b.iter().all(|v| v.is_finite())
+/// `out = Σ_k a_k M_k` over the vertices with a non-zero weight a_k, summed in vertex order
+/// (36); `vertices` holds the M_k one after the other, `out.len()` entries each. Blocks of
+/// entries are summed over all vertices in registers before they are stored, so `out` is
+/// written once instead of once per vertex: blocks of 16 (eight two-lane registers, enough
+/// independent sums to hide the latency of each addition), then of 4, then single entries.
+fn blend(out: &mut [f64], vertices: &[f64], weights: &[f64]) {
+    let done = blend_blocks::<16>(out, 0, vertices, weights);
+    let done = blend_blocks::<4>(out, done, vertices, weights);
+    blend_blocks::<1>(out, done, vertices, weights);
 }
 
-/// Entries blended at once by [`blend`], held in registers while the vertices are added.
-const BLEND_BLOCK: usize = 8;
-
-/// `out = Σ_k a_k M_k` over the vertices with a non-zero weight a_k, summed in vertex order
-/// (36). Blocks of [`BLEND_BLOCK`] entries are summed over all vertices before they are
-/// stored, so `out` is written once instead of once per vertex.
-fn blend(out: &mut [f64], vertices: &[DMatrix<f64>], weights: &[f64]) {
-    let whole = out.len() - out.len() % BLEND_BLOCK;
-    let (blocks, rest) = out.split_at_mut(whole);
-    for (b, chunk) in blocks.chunks_exact_mut(BLEND_BLOCK).enumerate() {
-        let start = b * BLEND_BLOCK;
-        let mut acc = [0.0; BLEND_BLOCK];
-        for (vertex, &a) in vertices.iter().zip(weights) {
+/// [`blend`] of the entries from `start` on in blocks of `B`, as many whole blocks as fit;
+/// returns the index of the first entry left.
+#[inline(always)]
+fn blend_blocks<const B: usize>(out: &mut [f64], start: usize, vertices: &[f64], weights: &[f64]) -> usize {
+    let len = out.len();
+    let end = start + (len - start) / B * B;
+    for (b, chunk) in out[start..end].chunks_exact_mut(B).enumerate() {
+        let first = start + b * B;
+        let mut acc = [0.0; B];
+        for (vertex, &a) in vertices.chunks_exact(len).zip(weights) {
             if a != 0.0 {
-                let v = &vertex.as_slice()[start..start + BLEND_BLOCK];
-                for (s, x) in acc.iter_mut().zip(v) {
+                for (s, x) in acc.iter_mut().zip(&vertex[first..first + B]) {
                     *s += a * x;
                 }
             }
         }
         chunk.copy_from_slice(&acc);
     }
-    for (i, entry) in rest.iter_mut().enumerate() {
-        *entry = 0.0;
-        for (vertex, &a) in vertices.iter().zip(weights) {
-            if a != 0.0 {
-                *entry += a * vertex.as_slice()[whole + i];
-            }
-        }
-    }
+    end
 }
 
 /// The LPV/H∞ law (34)–(39).
@@ -294,14 +254,15 @@ pub struct LpvHinfLaw {
     order: usize,
     /// The control period T (s).
     dt: f64,
-    /// One continuous `[A_k B_k; C_k D_k]` per vertex, (n + N) × (n + 2N).
-    stacked: Vec<DMatrix<f64>>,
+    /// The continuous `[A_k B_k; C_k D_k]` of every vertex, (n + N) × (n + 2N) each
+    /// (column-major), one after the other.
+    stacked: Vec<f64>,
     /// `[A(ρ) B(ρ); C(ρ) D(ρ)] = Σ a_k [A_k B_k; C_k D_k]`.
     blended: DMatrix<f64>,
     /// `[x_c; e]`.
     state_input: DVector<f64>,
-    /// `I − T A(ρ)`, factorised in place.
-    implicit: DMatrix<f64>,
+    /// `I − T A(ρ)` row by row (n × n), factorised in place.
+    implicit: Vec<f64>,
     /// `x_c + T B(ρ) e`, then x_c[k+1].
     next_state: DVector<f64>,
     /// u_K.
@@ -363,11 +324,11 @@ impl LpvHinfLaw {
                 });
             }
         }
-        let stacked: Vec<DMatrix<f64>> = vertices
+        let stacked: Vec<f64> = vertices
             .iter()
-            .map(|k| stack_blocks(k.a(), k.b(), k.c(), k.d()))
+            .flat_map(|k| stack_blocks(k.a(), k.b(), k.c(), k.d()).as_slice().to_vec())
             .collect();
-        finite("vertex controller entry", stacked.iter().flatten())?;
+        finite("vertex controller entry", &stacked)?;
         Ok(Self {
             model,
             lpv: QuasiLpv::new(model, h_cm),
@@ -376,7 +337,7 @@ impl LpvHinfLaw {
             stacked,
             blended: DMatrix::zeros(order + JOINTS, order + INPUTS),
             state_input: DVector::zeros(order + INPUTS),
-            implicit: DMatrix::zeros(order, order),
+            implicit: vec![0.0; order * order],
             next_state: DVector::zeros(order),
             output: DVector::zeros(JOINTS),
             theta: vec![0.0; m],
@@ -434,12 +395,14 @@ impl ControlLaw for LpvHinfLaw {
             &self.state_input.rows(n, INPUTS),
             1.0,
         );
-        self.implicit.copy_from(&self.blended.view((0, 0), (n, n)));
-        self.implicit.scale_mut(-dt);
         for i in 0..n {
-            self.implicit[(i, i)] += 1.0;
+            let row = &mut self.implicit[i * n..(i + 1) * n];
+            for (j, entry) in row.iter_mut().enumerate() {
+                *entry = self.blended[(i, j)] * -dt;
+            }
+            row[i] += 1.0;
         }
-        if !solve_in_place(&mut self.implicit, &mut self.next_state) {
+        if !solve_in_place(&mut self.implicit, self.next_state.as_mut_slice()) {
             return self.fail();
         }
         self.state_input.rows_mut(0, n).copy_from(&self.next_state);
