@@ -54,11 +54,26 @@ pub fn rk4<const N: usize, E>(
     t1: f64,
     steps: usize,
 ) -> Result<SVector<f64, N>, E> {
+    fixed_steps(f, t0, x0, t1, steps, |f, t, x, h| rk4_step(f, t, x, h))
+}
+
+/// x(t₁) by `steps` equal steps of `step` from x(t₀) = x₀ (at least one step).
+fn fixed_steps<const N: usize, E, F>(
+    f: &mut F,
+    t0: f64,
+    x0: &SVector<f64, N>,
+    t1: f64,
+    steps: usize,
+    step: impl Fn(&mut F, f64, &SVector<f64, N>, f64) -> Result<SVector<f64, N>, E>,
+) -> Result<SVector<f64, N>, E>
+where
+    F: FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+{
     let steps = steps.max(1);
     let h = (t1 - t0) / steps as f64;
     let mut x = *x0;
     for k in 0..steps {
-        x = rk4_step(f, t0 + k as f64 * h, &x, h)?;
+        x = step(f, t0 + k as f64 * h, &x, h)?;
     }
     Ok(x)
 }
@@ -86,13 +101,7 @@ pub fn rk3<const N: usize, E>(
     t1: f64,
     steps: usize,
 ) -> Result<SVector<f64, N>, E> {
-    let steps = steps.max(1);
-    let h = (t1 - t0) / steps as f64;
-    let mut x = *x0;
-    for k in 0..steps {
-        x = rk3_step(f, t0 + k as f64 * h, &x, h)?;
-    }
-    Ok(x)
+    fixed_steps(f, t0, x0, t1, steps, |f, t, x, h| rk3_step(f, t, x, h))
 }
 
 /// Adaptive Dormand–Prince 5(4) with the error norm
