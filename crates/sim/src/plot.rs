@@ -113,18 +113,48 @@ fn series(record: &Record, label: String, color: RGBColor, f: impl Fn(&Row) -> f
 }
 
 fn per_controller(records: &[&Record], what: &str, f: impl Fn(&Row) -> f64 + Copy) -> Vec<Series> {
+    per_controller_shown(records, what, &|_| true, f)
+}
+
+/// [`per_controller`] for the records `shown` keeps, each in the colour of its place in
+/// `records` (the same as in the other figures).
+fn per_controller_shown(
+    records: &[&Record],
+    what: &str,
+    shown: &dyn Fn(&Record) -> bool,
+    f: impl Fn(&Row) -> f64 + Copy,
+) -> Vec<Series> {
     records
         .iter()
         .enumerate()
+        .filter(|(_, r)| shown(r))
         .map(|(i, r)| series(r, format!("{} {what}", r.name), COLORS[(i + 1) % COLORS.len()], f))
         .collect()
 }
+
+/// Whether Fig. 4 shows this record: as the paper's Fig. 4, the H∞ laws only (MB-PD's error is
+/// a hundred times theirs and would flatten them), unless there is no H∞ law.
+fn in_fig4(records: &[&Record]) -> impl Fn(&Record) -> bool + use<> {
+    let hinf = |r: &Record| !MBPD_KINDS.contains(&r.kind);
+    let any_hinf = records.iter().any(|r| hinf(r));
+    move |r| !any_hinf || hinf(r)
+}
+
+/// The MB-PD laws' kinds (planar and spatial), as [`Record::kind`] names them.
+const MBPD_KINDS: [&str; 2] = ["mbpd", "spatial_mbpd"];
 
 /// Writes `fig3a_joint_angles.svg`, `fig3b_torques.svg`, `fig4_errors.svg`,
 /// `base_attitude.svg` and `appendages.svg` into `dir`.
 pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
     let deg = f64::to_degrees;
-    let joints = |title: &str, file: &str, unit: &str, f: &dyn Fn(&Row, usize) -> f64, reference: bool| {
+    let all = |_: &Record| true;
+    let fig4 = in_fig4(records);
+    let joints = |title: &str,
+                  file: &str,
+                  unit: &str,
+                  f: &dyn Fn(&Row, usize) -> f64,
+                  reference: bool,
+                  shown: &dyn Fn(&Record) -> bool| {
         let panels: Vec<Panel> = (0..2)
             .map(|j| {
                 let mut s = Vec::new();
@@ -133,7 +163,12 @@ pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
                         deg(r.q_ref[j])
                     }));
                 }
-                s.extend(per_controller(records, &format!("joint {}", j + 1), |r| f(r, j)));
+                s.extend(per_controller_shown(
+                    records,
+                    &format!("joint {}", j + 1),
+                    shown,
+                    |r| f(r, j),
+                ));
                 Panel {
                     y_label: format!("joint {} ({unit})", j + 1),
                     series: s,
@@ -148,6 +183,7 @@ pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
         "deg",
         &|r, j| deg(r.q[j]),
         true,
+        &all,
     )?;
     joints(
         "Fig. 3b: joint torques",
@@ -155,6 +191,7 @@ pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
         "N m",
         &|r, j| r.tau[j],
         false,
+        &all,
     )?;
     joints(
         "Fig. 4: joint errors q_d - q",
@@ -162,6 +199,7 @@ pub fn write_all(dir: &Path, records: &[&Record]) -> Result<(), SimError> {
         "deg",
         &|r, j| deg(r.q_ref[j] - r.q[j]),
         false,
+        &fig4,
     )?;
     draw(
         &dir.join("base_attitude.svg"),
@@ -209,5 +247,24 @@ pub(crate) fn tick_label(v: f64) -> String {
         }
     } else {
         format!("{v:.3e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Fig. 4 leaves MB-PD out beside an H∞ law, as the paper's does, and keeps it alone.
+    #[test]
+    fn fig4_shows_the_hinf_laws() {
+        let pd = Record::with_capacity("mbpd", "mbpd", 0, 0);
+        let hinf = Record::with_capacity("mbpd_hinf", "mbpd_hinf", 0, 0);
+        let lpv = Record::with_capacity("lpv_hinf", "lpv_hinf", 0, 0);
+        let shown = in_fig4(&[&pd, &hinf, &lpv]);
+        assert!(!shown(&pd) && shown(&hinf) && shown(&lpv));
+        assert!(in_fig4(&[&pd])(&pd));
+        let spatial_pd = Record::with_capacity("spatial_mbpd", "spatial_mbpd", 0, 0);
+        let spatial_hinf = Record::with_capacity("spatial_mbpd_hinf", "spatial_mbpd_hinf", 0, 0);
+        assert!(!in_fig4(&[&spatial_pd, &spatial_hinf])(&spatial_pd));
     }
 }
